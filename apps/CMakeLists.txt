@@ -1,0 +1,2 @@
+add_subdirectory(lineup_host)
+add_subdirectory(lineup)

@@ -1,0 +1,5 @@
+add_executable(lineup main.cpp json_text.cpp)
+target_link_libraries(lineup PRIVATE lineup::core CLI11::CLI11)
+lineup_set_warnings(lineup)
+set_target_properties(lineup PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS lineup EXPORT lineupTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,305 @@
+#include "lineup/core/executor.hpp"
+
+#include <pthread.h>
+
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <future>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace lineup {
+
+namespace {
+using SteadyClock = std::chrono::steady_clock;
+}
+
+struct Executor::Impl : std::enable_shared_from_this<Executor::Impl> {
+  struct SourceImpl;
+  struct TimerImpl;
+
+  Impl(std::string n, const Clock& c) : name(std::move(n)), clock(c) {}
+
+  std::string name;
+  const Clock& clock;
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool running = true;
+  bool dispatching = false;
+  bool woken = false;
+  std::deque<std::function<void()>> tasks;
+  std::deque<std::shared_ptr<SourceImpl>> ready;
+  std::vector<std::shared_ptr<TimerImpl>> timers;
+  std::function<void(const std::string&)> on_error;
+  std::thread thread;
+  int clock_listener = -1;
+
+  void wake() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      woken = true;
+    }
+    cv.notify_one();
+  }
+  void loop();
+  void report(const std::string& what) {
+    // Called on the executor thread with the mutex released.
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      dispatching = false;
+    }
+    if (on_error) on_error(what);
+  }
+};
+
+struct Executor::Impl::SourceImpl final : Executor::Source {
+  SourceImpl(std::weak_ptr<Impl> e, std::function<void()> d) : executor(std::move(e)), drain(std::move(d)) {}
+  void signal() override {
+    if (pending.exchange(true, std::memory_order_acq_rel)) return;  // already queued
+    auto e = executor.lock();
+    if (!e) return;
+    {
+      std::lock_guard<std::mutex> lock(e->mutex);
+      if (!e->running) return;
+      e->ready.push_back(std::static_pointer_cast<SourceImpl>(shared_from_this_()));
+    }
+    e->cv.notify_one();
+  }
+  void cancel() override {
+    std::lock_guard<std::recursive_mutex> lock(run_mutex);  // waits for a drain in progress
+    cancelled = true;
+  }
+  void run() {
+    pending.store(false, std::memory_order_release);
+    std::lock_guard<std::recursive_mutex> lock(run_mutex);
+    if (!cancelled) drain();
+  }
+  std::shared_ptr<Source> shared_from_this_() { return self.lock(); }
+
+  std::weak_ptr<Impl> executor;
+  std::weak_ptr<SourceImpl> self;
+  std::function<void()> drain;
+  std::atomic<bool> pending{false};
+  std::recursive_mutex run_mutex;  // recursive: a callback may cancel its own source
+  bool cancelled = false;
+};
+
+struct Executor::Impl::TimerImpl final : detail::TimerEntry {
+  void cancel() override {
+    auto e = executor.lock();
+    if (!e) {
+      cancelled = true;
+      return;
+    }
+    std::lock_guard<std::mutex> lock(e->mutex);
+    cancelled = true;
+    std::erase_if(e->timers, [this](const auto& t) { return t.get() == this; });
+  }
+  std::weak_ptr<Impl> executor;
+  Nanos period{0};
+  bool wall = false;
+  // Next deadline: steady-clock ns for wall timers, clock ns for clock timers.
+  Nanos next{0};
+  std::function<void()> fn;
+  bool cancelled = false;
+};
+
+void Executor::Impl::loop() {
+  std::unique_lock<std::mutex> lock(mutex);
+  while (running) {
+    if (!tasks.empty()) {
+      auto task = std::move(tasks.front());
+      tasks.pop_front();
+      lock.unlock();
+      task();  // tasks report their own errors (run_sync) or must not throw (post)
+      lock.lock();
+      continue;
+    }
+    if (dispatching && !ready.empty()) {
+      auto source = std::move(ready.front());
+      ready.pop_front();
+      lock.unlock();
+      try {
+        source->run();
+      } catch (const std::exception& e) {
+        report(std::string("callback on a subscription threw: ") + e.what());
+      } catch (...) {
+        report("callback on a subscription threw a non-standard exception");
+      }
+      lock.lock();
+      continue;
+    }
+    // Timers: the earliest due one runs; otherwise sleep until the earliest wall deadline.
+    const Nanos steady_now = std::chrono::duration_cast<Nanos>(SteadyClock::now().time_since_epoch());
+    const Nanos clock_now = clock.now();
+    std::shared_ptr<TimerImpl> due;
+    Nanos earliest_wall = Nanos::max();
+    bool has_clock_timer = false;
+    if (dispatching) {
+      for (const auto& t : timers) {
+        const Nanos now = t->wall ? steady_now : clock_now;
+        if (t->next <= now) {
+          if (!due) due = t;
+        } else if (t->wall || !clock.simulated()) {
+          // Clock timers on the wall clock: convert the deadline to the steady clock.
+          const Nanos wait = t->next - now;
+          earliest_wall = std::min(earliest_wall, steady_now + wait);
+        } else {
+          has_clock_timer = true;
+        }
+      }
+    }
+    if (due) {
+      const Nanos now = due->wall ? steady_now : clock_now;
+      due->next += due->period;
+      if (due->next <= now) due->next = now + due->period;  // missed periods are skipped
+      auto fn = due->fn;
+      lock.unlock();
+      try {
+        fn();
+      } catch (const std::exception& e) {
+        report(std::string("timer callback threw: ") + e.what());
+      } catch (...) {
+        report("timer callback threw a non-standard exception");
+      }
+      lock.lock();
+      continue;
+    }
+    woken = false;
+    auto pred = [&] { return !running || woken || !tasks.empty() || (dispatching && !ready.empty()); };
+    if (earliest_wall != Nanos::max()) {
+      cv.wait_until(lock, SteadyClock::time_point(std::chrono::duration_cast<SteadyClock::duration>(earliest_wall)), pred);
+    } else if (has_clock_timer) {
+      // Simulated time wakes us through the clock listener; the cap is only a safety net.
+      cv.wait_for(lock, std::chrono::milliseconds(200), pred);
+    } else {
+      cv.wait(lock, pred);
+    }
+  }
+}
+
+Executor::Executor(std::string name, const Clock& clock)
+    : impl_(std::make_shared<Impl>(std::move(name), clock)) {
+  std::weak_ptr<Impl> weak = impl_;
+  impl_->clock_listener = const_cast<Clock&>(clock).add_listener([weak] {
+    if (auto e = weak.lock()) e->wake();
+  });
+  impl_->thread = std::thread([impl = impl_] { impl->loop(); });
+  std::string thread_name = impl_->name.substr(0, 15);
+  pthread_setname_np(impl_->thread.native_handle(), thread_name.c_str());
+}
+
+Executor::~Executor() { stop(); }
+
+const std::string& Executor::name() const { return impl_->name; }
+
+void Executor::stop() {
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    if (!impl_->running && !impl_->thread.joinable()) return;
+    impl_->running = false;
+  }
+  impl_->cv.notify_all();
+  if (impl_->thread.joinable()) {
+    if (impl_->thread.get_id() == std::this_thread::get_id()) {
+      impl_->thread.detach();
+    } else {
+      impl_->thread.join();
+    }
+  }
+  if (impl_->clock_listener >= 0) {
+    const_cast<Clock&>(impl_->clock).remove_listener(impl_->clock_listener);
+    impl_->clock_listener = -1;
+  }
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->tasks.clear();
+  impl_->ready.clear();
+  impl_->timers.clear();
+}
+
+void Executor::post(std::function<void()> fn) {
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    if (!impl_->running) return;
+    impl_->tasks.push_back(std::move(fn));
+  }
+  impl_->cv.notify_one();
+}
+
+bool Executor::in_executor_thread() const {
+  return impl_->thread.get_id() == std::this_thread::get_id();
+}
+
+void Executor::run_sync(const std::function<void()>& fn, std::chrono::milliseconds timeout) {
+  if (in_executor_thread()) {
+    fn();
+    return;
+  }
+  auto done = std::make_shared<std::promise<void>>();
+  auto future = done->get_future();
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    if (!impl_->running) throw std::runtime_error("executor '" + impl_->name + "' is stopped");
+    impl_->tasks.push_back([fn, done] {
+      try {
+        fn();
+        done->set_value();
+      } catch (...) {
+        done->set_exception(std::current_exception());
+      }
+    });
+  }
+  impl_->cv.notify_one();
+  if (future.wait_for(timeout) != std::future_status::ready) {
+    throw std::runtime_error("timed out after " + std::to_string(timeout.count()) + " ms");
+  }
+  future.get();
+}
+
+std::shared_ptr<Executor::Source> Executor::add_source(std::function<void()> drain) {
+  auto source = std::make_shared<Impl::SourceImpl>(impl_, std::move(drain));
+  source->self = source;
+  return source;
+}
+
+std::shared_ptr<detail::TimerEntry> Executor::add_timer(Nanos period, std::function<void()> fn, bool wall) {
+  if (period <= Nanos::zero()) throw std::invalid_argument("timer period must be positive");
+  auto timer = std::make_shared<Impl::TimerImpl>();
+  timer->executor = impl_;
+  timer->period = period;
+  timer->wall = wall;
+  timer->fn = std::move(fn);
+  const Nanos now = wall ? std::chrono::duration_cast<Nanos>(SteadyClock::now().time_since_epoch())
+                         : impl_->clock.now();
+  timer->next = now + period;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    impl_->timers.push_back(timer);
+  }
+  impl_->cv.notify_one();
+  return timer;
+}
+
+void Executor::set_dispatching(bool on) {
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    if (on && !impl_->dispatching) {
+      // Timers start their period afresh when dispatching resumes.
+      const Nanos steady_now = std::chrono::duration_cast<Nanos>(SteadyClock::now().time_since_epoch());
+      const Nanos clock_now = impl_->clock.now();
+      for (auto& t : impl_->timers) t->next = (t->wall ? steady_now : clock_now) + t->period;
+    }
+    impl_->dispatching = on;
+  }
+  impl_->cv.notify_one();
+}
+
+void Executor::set_error_handler(std::function<void(const std::string&)> handler) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->on_error = std::move(handler);
+}
+
+}  // namespace lineup

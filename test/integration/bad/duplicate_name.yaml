@@ -1,0 +1,4 @@
+host: {name: x}
+components:
+  - {name: t, library: talker}
+  - {name: t, library: listener}

@@ -1,0 +1,2 @@
+host: {name: a
+components: [

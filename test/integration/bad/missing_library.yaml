@@ -1,0 +1,3 @@
+host: {name: x}
+components:
+  - {name: t, library: no_such_component}

@@ -1,0 +1,3 @@
+host: {name: x}
+components:
+  - {name: t, library: fixture_no_entry}

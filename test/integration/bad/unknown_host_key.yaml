@@ -1,0 +1,2 @@
+host: {name: x, domian: 3}
+components: []
