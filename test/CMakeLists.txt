@@ -30,7 +30,8 @@ foreach(fixture throwing_component:fixture_throwing bad_abi_component:fixture_ba
   set_target_properties(${lib} PROPERTIES OUTPUT_NAME lineup_${lib} LIBRARY_OUTPUT_DIRECTORY "${LINEUP_BUILD_COMPONENT_DIR}")
 endforeach()
 add_custom_target(lineup_test_fixtures DEPENDS fixture_throwing fixture_bad_abi fixture_no_entry
-                                               lineup_component_talker lineup_component_listener)
+                                               lineup_component_talker lineup_component_listener
+                                               lineup_component_echo)
 
 lineup_catch_test(lineup_unit_tests 0
   unit/parameters_test.cpp unit/executor_test.cpp unit/host_config_test.cpp unit/msgs_test.cpp)
@@ -74,11 +75,22 @@ add_test(NAME two_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/two_host
 lineup_test_env(two_hosts 63)
 set_tests_properties(two_hosts PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
 
+# The robot's two-computer split over UDP, with two network namespaces (needs root; else skipped).
+add_test(NAME netns_split COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/netns_split.sh
+                                  $<TARGET_FILE:lineup_host> ${PROJECT_SOURCE_DIR})
+lineup_test_env(netns_split 67)
+set_tests_properties(netns_split PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60 RUN_SERIAL TRUE)
+
 # The SDK installed as a package: an out-of-tree component built against it, loaded into the
 # installed host.
 add_test(NAME sdk_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR}
                                   ${CMAKE_CURRENT_SOURCE_DIR}/install ${CMAKE_CURRENT_BINARY_DIR}/install_test)
 lineup_test_env(sdk_install 64)
 set_tests_properties(sdk_install PROPERTIES TIMEOUT 600)
+
+# docs/writing-a-component.md quotes components/examples/echo.cpp whole: keep them equal.
+add_test(NAME docs_example_in_sync
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/doc_quotes_file.sh
+                 ${PROJECT_SOURCE_DIR}/docs/writing-a-component.md ${PROJECT_SOURCE_DIR}/components/examples/echo.cpp)
 
 add_subdirectory(bench)

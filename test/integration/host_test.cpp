@@ -143,3 +143,24 @@ TEST_CASE("a simulated-clock host runs component timers on the clock topic") {
   // 10 Hz on the simulated clock: about one message per 100 ms of simulated time.
   CHECK(static_cast<double>(heard.load()) <= static_cast<double>(now_ns) / 1e8 + 1.0);
 }
+
+TEST_CASE("the documented example component loads and echoes") {
+  Observer obs;
+  constexpr lineup::Topic<lineup::msg::SpeechRequest> kEcho{"demo/echo", lineup::QosPreset::kEvent};
+  std::mutex m;
+  std::vector<std::string> echoed;
+  auto sub = obs.context.subscribe(kEcho, [&](const lineup::msg::SpeechRequest& s) {
+    std::lock_guard<std::mutex> lock(m);
+    echoed.push_back(s.text().to_string());
+  });
+  lineup::Host host(config(
+      "  - {name: echo, library: echo, parameters: {prefix: 'barista heard: '}}\n"
+      "  - {name: talker, library: talker, parameters: {rate_hz: 50, text: latte}}\n"));
+  host.start();
+  REQUIRE(eventually([&] {
+    std::lock_guard<std::mutex> lock(m);
+    return echoed.size() >= 3;
+  }));
+  std::lock_guard<std::mutex> lock(m);
+  CHECK_THAT(echoed.front(), Catch::StartsWith("barista heard: latte #"));
+}
