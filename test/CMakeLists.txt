@@ -6,9 +6,15 @@ target_link_libraries(lineup_catch_main PUBLIC Catch2::Catch2)
 
 # Every test process gets the project's loopback profile, a data-sharing directory of its own
 # (removed by the SDK when the process ends) and its own DDS domain.
+# Under LINEUP_SANITIZE, ASan's new/delete size check is off: libfastrtps 2.9.1 itself trips it
+# (RTPSWriter/RTPSReader destructors delete statistics objects through the wrong type).
+set(LINEUP_TEST_EXTRA_ENV "")
+if(LINEUP_SANITIZE)
+  set(LINEUP_TEST_EXTRA_ENV ";ASAN_OPTIONS=new_delete_type_mismatch=0")
+endif()
 function(lineup_test_env test domain)
   set_tests_properties(${test} PROPERTIES ENVIRONMENT
-    "LINEUP_DDS_PROFILES=${PROJECT_SOURCE_DIR}/config/dds/lineup.xml;LINEUP_SHM_DIR=/dev/shm/lineup_test_${test};LINEUP_TEST_SHM_DIR=/dev/shm/lineup_test_${test};LINEUP_DOMAIN=${domain}")
+    "LINEUP_DDS_PROFILES=${PROJECT_SOURCE_DIR}/config/dds/lineup.xml;LINEUP_SHM_DIR=/dev/shm/lineup_test_${test};LINEUP_TEST_SHM_DIR=/dev/shm/lineup_test_${test};LINEUP_DOMAIN=${domain}${LINEUP_TEST_EXTRA_ENV}")
 endfunction()
 
 function(lineup_catch_test name domain)

@@ -78,6 +78,18 @@ TEST_CASE("wall timers fire periodically and stop when cancelled") {
   CHECK(fired == after);
 }
 
+TEST_CASE("a timer added to an idle executor from another thread fires") {
+  lineup::WallClock clock;
+  lineup::Executor ex("t", clock);
+  ex.set_dispatching(true);
+  ex.run_sync([] {}, 1s);
+  // Let the executor go to sleep with nothing to do (this is the point of the test).
+  std::this_thread::sleep_for(50ms);
+  std::atomic<int> fired{0};
+  auto t = ex.add_timer(std::chrono::milliseconds(5), [&] { ++fired; });
+  REQUIRE(eventually([&] { return fired.load() >= 3; }, 2000ms));
+}
+
 TEST_CASE("timers on a simulated clock follow simulated time") {
   lineup::SimClock clock;
   lineup::Executor ex("t", clock);

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "dds_impl.hpp"
+#include "dds_qos.hpp"
 #include "lineup/core/executor.hpp"
 #include "lineup/core/qos.hpp"
 #include "lineup/msg/type_info.hpp"

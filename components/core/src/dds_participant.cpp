@@ -98,32 +98,12 @@ class GraphListener final : public dds::DomainParticipantListener {
   void on_publisher_discovery(dds::DomainParticipant*,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
-    const auto& d = info.info;
-    update(d.guid(), info.status == S::DISCOVERED_WRITER || info.status == S::CHANGED_QOS_WRITER,
-           [&] {
-             EndpointInfo e;
-             e.topic = d.topicName().to_string();
-             e.type = d.typeName().to_string();
-             e.writer = true;
-             e.reliable = d.m_qos.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS;
-             e.transient_local = d.m_qos.m_durability.kind != dds::VOLATILE_DURABILITY_QOS;
-             return e;
-           });
+    update(info.info, true, info.status == S::DISCOVERED_WRITER || info.status == S::CHANGED_QOS_WRITER);
   }
   void on_subscriber_discovery(dds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo;
-    const auto& d = info.info;
-    update(d.guid(), info.status == S::DISCOVERED_READER || info.status == S::CHANGED_QOS_READER,
-           [&] {
-             EndpointInfo e;
-             e.topic = d.topicName().to_string();
-             e.type = d.typeName().to_string();
-             e.writer = false;
-             e.reliable = d.m_qos.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS;
-             e.transient_local = d.m_qos.m_durability.kind != dds::VOLATILE_DURABILITY_QOS;
-             return e;
-           });
+    update(info.info, false, info.status == S::DISCOVERED_READER || info.status == S::CHANGED_QOS_READER);
   }
 
   std::vector<EndpointInfo> endpoints() const {
@@ -145,18 +125,22 @@ class GraphListener final : public dds::DomainParticipantListener {
   }
 
  private:
-  template <class Make>
-  void update(const eprosima::fastrtps::rtps::GUID_t& guid, bool present, Make make) {
-    std::ostringstream prefix;
-    prefix << guid.guidPrefix;
+  // ProxyData: the writer's or reader's discovery data (same accessors for both).
+  template <class ProxyData>
+  void update(const ProxyData& d, bool writer, bool present) {
     std::ostringstream key;
-    key << prefix.str() << '|' << guid.entityId;
+    key << d.guid().guidPrefix << '|' << d.guid().entityId;
     std::lock_guard<std::mutex> lock(mutex_);
-    if (present) {
-      endpoints_[key.str()] = make();
-    } else {
+    if (!present) {
       endpoints_.erase(key.str());
+      return;
     }
+    EndpointInfo& e = endpoints_[key.str()];
+    e.topic = d.topicName().to_string();
+    e.type = d.typeName().to_string();
+    e.writer = writer;
+    e.reliable = d.m_qos.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS;
+    e.transient_local = d.m_qos.m_durability.kind != dds::VOLATILE_DURABILITY_QOS;
   }
 
   mutable std::mutex mutex_;

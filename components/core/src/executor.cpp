@@ -278,6 +278,7 @@ std::shared_ptr<detail::TimerEntry> Executor::add_timer(Nanos period, std::funct
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     impl_->timers.push_back(timer);
+    impl_->woken = true;  // an idle executor must recompute its deadline
   }
   impl_->cv.notify_one();
   return timer;
@@ -293,6 +294,7 @@ void Executor::set_dispatching(bool on) {
       for (auto& t : impl_->timers) t->next = (t->wall ? steady_now : clock_now) + t->period;
     }
     impl_->dispatching = on;
+    impl_->woken = true;  // timers may now be due
   }
   impl_->cv.notify_one();
 }
