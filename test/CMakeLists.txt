@@ -100,3 +100,4 @@ add_test(NAME docs_example_in_sync
                  ${PROJECT_SOURCE_DIR}/docs/writing-a-component.md ${PROJECT_SOURCE_DIR}/components/examples/echo.cpp)
 
 add_subdirectory(bench)
+add_subdirectory(sim)
