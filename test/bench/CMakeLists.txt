@@ -10,3 +10,5 @@ lineup_set_warnings(lineup_bench_transport)
 add_test(NAME bench_transport_smoke COMMAND lineup_bench_transport --quick)
 lineup_test_env(bench_transport_smoke 65)
 set_tests_properties(bench_transport_smoke PROPERTIES TIMEOUT 90)
+
+add_subdirectory(sim_render)

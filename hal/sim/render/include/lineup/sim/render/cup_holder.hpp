@@ -1,0 +1,39 @@
+#pragma once
+// The cup-holder camera: a small camera above the cup holder on the front of the robot, looking
+// straight down into it. The holder is a round hole in the robot's deck; the attendant's cup is a
+// light cylinder with a lid standing in it. The image changes strongly when a cup is put in, and
+// only by image noise between two frames of the same state.
+//
+// Frame of the scene: origin on the deck surface at the holder's axis, z up; the camera's
+// optical axis points down (-z), its image x along the deck's +x.
+
+#include <cstdint>
+
+#include "lineup/sim/render/image.hpp"
+
+namespace lineup::sim::render {
+
+struct CupHolderCameraConfig {
+  int width_px = 160;
+  int height_px = 120;
+  double focal_px = 140.0;        // 60 degree horizontal field at 160 wide
+  double camera_height_m = 0.25;  // optical centre above the deck
+  double hole_radius_m = 0.045;
+  double hole_depth_m = 0.10;
+  double rim_width_m = 0.008;  // a light ring around the hole
+  double cup_radius_m = 0.040;
+  double cup_top_m = 0.03;      // top of the cup's lid above the deck
+  double cup_offset_x_m = 0.0;  // where the cup stands in the hole (its play in the holder)
+  double cup_offset_y_m = 0.0;
+  double noise_sigma = 2.0;        // grey levels
+  std::uint32_t texture_seed = 3;  // deck texture
+
+  // Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+// Renders one frame. `seed` drives only the image noise: the same seed gives the same image.
+Image8 render_cup_holder(bool cup_present, std::uint64_t seed,
+                         const CupHolderCameraConfig& config = {});
+
+}  // namespace lineup::sim::render

@@ -1,0 +1,112 @@
+#pragma once
+// Internal: baked, tileable, mip-mapped textures for the large static surfaces (floor, walls,
+// ceiling). Baking once per scene and filtering by mip level (box-filtered pyramid, trilinear
+// lookup chosen by the pixel footprint) is both faster than evaluating fractal noise per pixel and
+// properly band-limited, so the two cameras see the same texture.
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "lineup/sim/render/scene.hpp"
+
+namespace lineup::sim::render::detail {
+
+class MipTexture {
+ public:
+  // width and height must be powers of two; texel_m is the texel edge of level 0. `albedo(ix, iy)`
+  // gives level 0 in [0, 1] (it must tile: column width-1 meets column 0).
+  void build(int width, int height, double texel_m,
+             const std::function<float(int ix, int iy)>& albedo);
+
+  // Albedo at (x_m, y_m) (wrapped) averaged over about footprint_m.
+  float sample(double x_m, double y_m, float footprint_m) const {
+    // Wrap once into the period, then work in float texel units.
+    const double wx = x_m - floor_d(x_m * inv_period_x_) * period_x_;
+    const double wy = y_m - floor_d(y_m * inv_period_y_) * period_y_;
+    const auto fx = static_cast<float>(wx * inv_texel_);
+    const auto fy = static_cast<float>(wy * inv_texel_);
+    const float ratio = footprint_m * static_cast<float>(inv_texel_);
+    if (ratio <= 1.0f) return bilinear(levels_[0], fx, fy);
+    const float lod = fast_log2(ratio);
+    const auto l0 = static_cast<std::size_t>(lod);
+    if (l0 + 1 >= levels_.size())
+      return bilinear(levels_.back(), fx * levels_.back().scale, fy * levels_.back().scale);
+    const float f = lod - static_cast<float>(l0);
+    const float a = bilinear(levels_[l0], fx * levels_[l0].scale, fy * levels_[l0].scale);
+    const float b =
+        bilinear(levels_[l0 + 1], fx * levels_[l0 + 1].scale, fy * levels_[l0 + 1].scale);
+    return a + f * (b - a);
+  }
+
+  double period_x_m() const { return width_ * texel_m_; }
+  double period_y_m() const { return height_ * texel_m_; }
+
+ private:
+  struct Level {
+    int w = 0;
+    int h = 0;
+    float scale = 1.0f;  // level texels per level-0 texel
+    std::vector<std::uint8_t> texels;
+  };
+
+  // floor without a libm call (baseline x86-64 has no rounding instruction); |v| < 2^62.
+  static double floor_d(double v) {
+    const auto i = static_cast<double>(static_cast<std::int64_t>(v));
+    return v < i ? i - 1.0 : i;
+  }
+
+  // log2 of a positive float, to about 0.09 (enough to pick a mip level).
+  static float fast_log2(float x) {
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &x, sizeof bits);
+    const auto e = static_cast<float>(static_cast<int>((bits >> 23) & 0xffu) - 127);
+    bits = (bits & 0x007fffffu) | 0x3f800000u;  // mantissa in [1, 2)
+    float m = 0.0f;
+    std::memcpy(&m, &bits, sizeof m);
+    return e + (m - 1.0f);
+  }
+
+  // (x, y) in texels of this level, within [0, w) x [0, h) up to rounding.
+  static float bilinear(const Level& l, float x, float y) {
+    const float tx = x - 0.5f;
+    const float ty = y - 0.5f;
+    const auto ix0 = static_cast<int>(tx + 1.0f) - 1;  // floor for tx >= -1
+    const auto iy0 = static_cast<int>(ty + 1.0f) - 1;
+    const float fx = tx - static_cast<float>(ix0);
+    const float fy = ty - static_cast<float>(iy0);
+    const int mx = l.w - 1;
+    const int my = l.h - 1;
+    const std::size_t x0 = static_cast<std::size_t>(ix0 & mx);
+    const std::size_t x1 = static_cast<std::size_t>((ix0 + 1) & mx);
+    const std::size_t r0 = static_cast<std::size_t>(iy0 & my) * static_cast<std::size_t>(l.w);
+    const std::size_t r1 = static_cast<std::size_t>((iy0 + 1) & my) * static_cast<std::size_t>(l.w);
+    const std::uint8_t* t = l.texels.data();
+    const float a00 = t[r0 + x0], a10 = t[r0 + x1], a01 = t[r1 + x0], a11 = t[r1 + x1];
+    const float a = a00 + fx * (a10 - a00);
+    const float b = a01 + fx * (a11 - a01);
+    return (a + fy * (b - a)) * (1.0f / 255.0f);
+  }
+
+  int width_ = 0;
+  int height_ = 0;
+  double texel_m_ = 0.0;
+  double inv_texel_ = 0.0;
+  double period_x_ = 0.0, period_y_ = 0.0;
+  double inv_period_x_ = 0.0, inv_period_y_ = 0.0;
+  std::vector<Level> levels_;
+};
+
+struct SceneTextures {
+  MipTexture floor;
+  MipTexture wall;
+  MipTexture ceiling;
+};
+
+// Baked for a style (floor tiles, texture seed); shared by the scenes that use the same style.
+std::shared_ptr<const SceneTextures> scene_textures(const SceneStyle& style);
+
+}  // namespace lineup::sim::render::detail
