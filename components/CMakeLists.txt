@@ -1,3 +1,8 @@
 add_subdirectory(core)
 add_subdirectory(demo)
 add_subdirectory(examples)
+add_subdirectory(simulator)
+add_subdirectory(base_driver)
+add_subdirectory(head_driver)
+add_subdirectory(speech)
+add_subdirectory(cup_camera)

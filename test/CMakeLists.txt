@@ -102,3 +102,4 @@ add_test(NAME docs_example_in_sync
 add_subdirectory(bench)
 add_subdirectory(sim)
 add_subdirectory(sim_render)
+add_subdirectory(hal)

@@ -45,8 +45,14 @@ cat "$work/b.log"
 heard=$(grep -Eo 'heard [0-9]+ messages' "$work/b.log" | grep -Eo '[0-9]+')
 [ "${heard:-0}" -gt 10 ] || fail "host_b heard ${heard:-no} messages"
 
+# New files in /dev/shm that no live process holds open were left behind by these processes
+# (other programs on the machine may create files of their own meanwhile: those are in use).
+in_use() { ls -l /proc/[0-9]*/fd 2>/dev/null | grep -q "/dev/shm/$1\$" || grep -qs "/dev/shm/$1\$" /proc/[0-9]*/maps; }
 ls /dev/shm > "$work/shm_after"
-leftover=$(comm -13 "$work/shm_before" "$work/shm_after")
-[ -z "$leftover" ] || fail "shared-memory files left behind: $leftover"
+leftover=""
+for f in $(comm -13 "$work/shm_before" "$work/shm_after"); do
+  in_use "$f" || leftover="$leftover $f"
+done
+[ -z "$leftover" ] || fail "shared-memory files left behind:$leftover"
 rm -rf "$work"
 echo "two_hosts: OK"

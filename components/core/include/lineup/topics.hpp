@@ -3,7 +3,13 @@
 // publishers and subscriptions from these specs only (remaps rename them per instance).
 // Each component's header lists which of these it uses, with rates and units.
 
+#include <lineup/msg/base.hpp>
 #include <lineup/msg/common.hpp>
+#include <lineup/msg/cup.hpp>
+#include <lineup/msg/head.hpp>
+#include <lineup/msg/range.hpp>
+#include <lineup/msg/sim.hpp>
+#include <lineup/msg/speech.hpp>
 #include <lineup/msg/system.hpp>
 
 #include "lineup/core/topic.hpp"
@@ -13,5 +19,40 @@ namespace lineup::topics {
 // Framework
 inline constexpr Topic<msg::Heartbeat> kHeartbeat{"lineup/heartbeat", QosPreset::kState};
 inline constexpr Topic<msg::Clock> kClock{"lineup/clock", QosPreset::kState};
+
+// Base driver (components/base_driver, docs/components/base_driver.md)
+inline constexpr Topic<msg::VelocityCommand> kBaseCmdVel{"base/cmd_vel", QosPreset::kCommand};
+// A VelocityCommand with v = omega = 0 on this topic clears a latched bump stop.
+inline constexpr Topic<msg::VelocityCommand> kBaseClearBump{"base/clear_bump", QosPreset::kEvent};
+inline constexpr Topic<msg::Odometry> kBaseOdom{"base/odom", QosPreset::kSensor};
+inline constexpr Topic<msg::SonarRing> kBaseSonar{"base/sonar", QosPreset::kSensor};
+inline constexpr Topic<msg::LaserStripeScan> kBaseLaser{"base/laser", QosPreset::kSensor};
+inline constexpr Topic<msg::BumpPanels> kBaseBumpers{"base/bumpers", QosPreset::kSensor};
+inline constexpr Topic<msg::BaseState> kBaseState{"base/state", QosPreset::kState};
+
+// Head driver (components/head_driver)
+inline constexpr Topic<msg::PanTiltCommand> kHeadCmd{"head/cmd", QosPreset::kCommand};
+inline constexpr Topic<msg::PanTiltState> kHeadState{"head/state", QosPreset::kState};
+
+// Speech (components/speech)
+inline constexpr Topic<msg::SpeechRequest> kSpeechRequest{"speech/request", QosPreset::kEvent};
+inline constexpr Topic<msg::SpeechStatus> kSpeechStatus{"speech/status", QosPreset::kEvent};
+
+// Cup holder (components/cup_camera)
+inline constexpr Topic<msg::CupState> kCupState{"cup/state", QosPreset::kState};
+
+// The simulator's devices (components/simulator). Only the HAL's `sim` backends use these;
+// behaviour components use the driver topics above.
+inline constexpr Topic<msg::VelocityCommand> kSimBaseCmd{"sim/base/cmd", QosPreset::kCommand};
+inline constexpr Topic<msg::Odometry> kSimBaseOdom{"sim/base/odom", QosPreset::kSensor};
+inline constexpr Topic<msg::BaseState> kSimBaseState{"sim/base/state", QosPreset::kState};
+inline constexpr Topic<msg::SonarRing> kSimBaseSonar{"sim/base/sonar", QosPreset::kSensor};
+inline constexpr Topic<msg::LaserStripeScan> kSimBaseLaser{"sim/base/laser", QosPreset::kSensor};
+inline constexpr Topic<msg::BumpPanels> kSimBaseBumpers{"sim/base/bumpers", QosPreset::kSensor};
+inline constexpr Topic<msg::PanTiltState> kSimHeadState{"sim/head/state", QosPreset::kState};
+inline constexpr Topic<msg::SpeechRequest> kSimSpeechHeard{"sim/speech/heard", QosPreset::kEvent};
+inline constexpr Topic<msg::CupState> kSimCupState{"sim/cup/state", QosPreset::kState};
+// Ground truth: for evaluation and tools ONLY. No behaviour component may subscribe to it.
+inline constexpr Topic<msg::GroundTruth> kSimGroundTruth{"sim/ground_truth", QosPreset::kSensor};
 
 }  // namespace lineup::topics

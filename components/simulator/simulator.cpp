@@ -1,0 +1,351 @@
+// sim::Simulator — owns a lineup::sim::World loaded from a scenario, steps it at the
+// scenario's fixed step (10 ms by default) and serves the simulated devices over DDS. The HAL's
+// `sim` backends (lineup_hal) are the clients of the sim/* topics; behaviour components never
+// see them. See docs/components/simulator.md.
+//
+// | topic            | dir | type                 | QoS     | rate (simulated time)        | notes                  |
+// |------------------|-----|----------------------|---------|------------------------------|------------------------|
+// | lineup/clock     | out | msg::Clock           | state   | every step (100 Hz)          | simulated time         |
+// | sim/ground_truth | out | msg::GroundTruth     | sensor  | ground_truth_rate_hz (10 Hz) | EVALUATION ONLY        |
+// | sim/base/odom    | out | msg::Odometry        | sensor  | odom_rate_hz (50 Hz)         | noisy wheel odometry   |
+// | sim/base/state   | out | msg::BaseState       | state   | odom_rate_hz / 5 (10 Hz)     | motors, battery, bump  |
+// | sim/base/bumpers | out | msg::BumpPanels      | sensor  | odom_rate_hz, and on change  | panels from the front  |
+// | sim/base/sonar   | out | msg::SonarRing       | sensor  | sonar_rate_hz (10 Hz)        | m; +inf = no echo      |
+// | sim/base/laser   | out | msg::LaserStripeScan | sensor  | laser_rate_hz (10 Hz)        | m; +inf = no return    |
+// | sim/cup/state    | out | msg::CupState        | state   | 5 Hz, and on change          | the World's cup holder |
+// | sim/base/cmd     | in  | msg::VelocityCommand | command | from the sim base backend    | m/s, rad/s             |
+// | sim/speech/heard | in  | msg::SpeechRequest   | event   | from the sim speech backend  | what the attendant hears |
+//
+// Parameters: scenario (path; relative: against the source tree's config/), real_time_factor
+// (0 = as fast as possible, default 1), odom_rate_hz, sonar_rate_hz, laser_rate_hz,
+// ground_truth_rate_hz, cmd_timeout_s (device watchdog, default 1.0 s), battery_v.
+//
+// TODO(issue 3, renderer): camera images (stereo pair, cup-holder camera) once hal/sim/render
+// is in the build; until then no images are published, and sim/head/state is not consumed.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <numbers>
+
+#include <lineup/core/component.hpp>
+#include <lineup/core/header.hpp>
+#include <lineup/topics.hpp>
+#include <spdlog/spdlog.h>
+
+#include "lineup/sim/scenario.hpp"
+#include "lineup/sim/world.hpp"
+
+namespace sim_component {
+
+using lineup::Nanos;
+namespace msg = lineup::msg;
+namespace topics = lineup::topics;
+
+std::filesystem::path resolve_config_path(const std::string& path) {
+  std::filesystem::path p(path);
+  if (p.is_absolute()) return p;
+  return std::filesystem::path(LINEUP_SOURCE_CONFIG_DIR) / p;
+}
+
+class Simulator final : public lineup::Component {
+ public:
+  void on_configure(lineup::Context& ctx) override {
+    ctx_ = &ctx;
+    auto& params = ctx.params();
+    const auto scenario = params.get<std::string>("scenario", "scenarios/empty_counter.yaml",
+                                                  "scenario file; relative paths resolve against config/");
+    rtf_ = params.get_in_range<double>("real_time_factor", 1.0, 0.0, 1000.0,
+                                       "simulated seconds per wall second; 0 = as fast as possible");
+    const double odom_hz = params.get_in_range<double>("odom_rate_hz", 50.0, 0.1, 1000.0, "odometry rate, simulated time");
+    const double sonar_hz = params.get_in_range<double>("sonar_rate_hz", 10.0, 0.1, 1000.0, "sonar rate");
+    const double laser_hz = params.get_in_range<double>("laser_rate_hz", 10.0, 0.1, 1000.0, "laser stripe rate");
+    const double truth_hz = params.get_in_range<double>("ground_truth_rate_hz", 10.0, 0.1, 1000.0, "ground truth rate");
+    cmd_timeout_ = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(params.get_in_range<double>(
+        "cmd_timeout_s", 1.0, 0.05, 60.0, "device watchdog: zero velocity when no command for this long, s")));
+    battery_v_ = params.get_in_range<double>("battery_v", 24.0, 0.0, 100.0, "reported battery voltage, V");
+
+    const auto path = resolve_config_path(scenario);
+    try {
+      world_ = std::make_unique<lineup::sim::World>(lineup::sim::load_scenario(path));
+    } catch (const std::exception& e) {
+      params.fail("scenario", std::string("cannot be loaded: ") + e.what());
+    }
+    const double step_s = static_cast<double>(world_->step_ns()) * 1e-9;
+    auto every = [step_s](double hz) { return std::max<std::uint64_t>(1, std::llround(1.0 / (hz * step_s))); };
+    odom_every_ = every(odom_hz);
+    state_every_ = every(odom_hz / 5.0);
+    sonar_every_ = every(sonar_hz);
+    laser_every_ = every(laser_hz);
+    truth_every_ = every(truth_hz);
+    cup_every_ = every(5.0);
+
+    clock_pub_ = ctx.publisher(topics::kClock);
+    truth_pub_ = ctx.publisher(topics::kSimGroundTruth);
+    odom_pub_ = ctx.publisher(topics::kSimBaseOdom);
+    state_pub_ = ctx.publisher(topics::kSimBaseState);
+    bump_pub_ = ctx.publisher(topics::kSimBaseBumpers);
+    sonar_pub_ = ctx.publisher(topics::kSimBaseSonar);
+    laser_pub_ = ctx.publisher(topics::kSimBaseLaser);
+    cup_pub_ = ctx.publisher(topics::kSimCupState);
+    cmd_sub_ = ctx.subscribe(topics::kSimBaseCmd, [this](const msg::VelocityCommand& c) {
+      world_->command_velocity(c.v_mps(), c.omega_radps());
+      last_cmd_ns_ = world_->time_ns();
+      have_cmd_ = true;
+    });
+    heard_sub_ = ctx.subscribe(topics::kSimSpeechHeard, [this](const msg::SpeechRequest& s) {
+      const std::string text = s.text().to_string();
+      ctx_->log().info("the attendant hears: \"{}\"", text);
+      world_->hear(text);
+    });
+    ctx.log().info("scenario {} loaded ({} people, step {} ms, real-time factor {})", path.string(),
+                   world_->people().size(), step_s * 1e3, rtf_);
+    publish_all(true);  // time 0: the clock and every device, so that drivers start at once
+  }
+
+  void on_activate() override {
+    running_ = true;
+    if (rtf_ > 0.0) {
+      wall_start_ = std::chrono::steady_clock::now();
+      sim_start_ns_ = world_->time_ns();
+      const auto period = std::max<Nanos>(std::chrono::milliseconds(1),
+                                          Nanos(static_cast<long long>(static_cast<double>(world_->step_ns()) / rtf_)));
+      timer_ = ctx_->wall_timer(period, [this] { real_time_tick(); });
+    } else {
+      ctx_->post([this] { fast_batch(); });
+    }
+  }
+  void on_deactivate() override {
+    running_ = false;
+    timer_.reset();
+  }
+  void on_cleanup() override {
+    cmd_sub_.reset();
+    heard_sub_.reset();
+    world_.reset();
+  }
+
+ private:
+  // Real time (scaled): as many steps as simulated time lags the scaled wall clock, at most 10
+  // per tick (a slower machine falls behind instead of stalling the executor).
+  void real_time_tick() {
+    if (!running_) return;
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    const auto target_ns = sim_start_ns_ + static_cast<std::int64_t>(wall_s * rtf_ * 1e9);
+    int steps = 0;
+    while (world_->time_ns() + world_->step_ns() <= target_ns && steps < 10 && one_step()) ++steps;
+    if (steps == 10) {  // behind: restart the reference instead of catching up in a burst
+      wall_start_ = std::chrono::steady_clock::now();
+      sim_start_ns_ = world_->time_ns();
+    }
+  }
+  // As fast as possible: batches of about 2 ms wall time, then yield to the executor's other work.
+  void fast_batch() {
+    if (!running_) return;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
+    bool more = true;
+    while (more && std::chrono::steady_clock::now() < until) more = one_step();
+    if (more) ctx_->post([this] { fast_batch(); });
+  }
+  bool one_step() {
+    if (world_->time_up()) {
+      if (!time_up_logged_) ctx_->log().info("scenario time limit reached at {:.2f} s", world_->time_s());
+      time_up_logged_ = true;
+      return false;
+    }
+    if (have_cmd_ && world_->time_ns() - last_cmd_ns_ >= cmd_timeout_.count()) {
+      world_->command_velocity(0.0, 0.0);  // layer 1: the device's own watchdog
+      have_cmd_ = false;
+    }
+    world_->step();
+    ++tick_;
+    publish_all(false);
+    return true;
+  }
+
+  void publish_all(bool all) {
+    const Nanos now(world_->time_ns());
+    msg::Clock c;
+    c.now_ns(static_cast<std::uint64_t>(now.count()));
+    c.wall_ns(static_cast<std::uint64_t>(
+        std::chrono::duration_cast<Nanos>(std::chrono::system_clock::now().time_since_epoch()).count()));
+    c.tick(tick_);
+    c.real_time_factor(rtf_);
+    c.simulated(1);
+    c.paused(world_->time_up() ? 1 : 0);
+    clock_pub_.publish(c);
+
+    const auto bits = world_->bump_bits();
+    if (all || tick_ % odom_every_ == 0) publish_odometry(now);
+    if (all || tick_ % odom_every_ == 0 || bits != last_bits_) publish_bumpers(now, bits);
+    if (all || tick_ % state_every_ == 0 || bits != last_bits_) publish_state(now, bits);
+    last_bits_ = bits;
+    if (all || tick_ % sonar_every_ == 0) publish_sonar(now);
+    if (all || tick_ % laser_every_ == 0) publish_laser(now);
+    if (all || tick_ % truth_every_ == 0) publish_ground_truth(now);
+    const bool cup = world_->cup_in_holder();
+    if (all || tick_ % cup_every_ == 0 || cup != last_cup_) publish_cup(now, cup);
+    last_cup_ = cup;
+  }
+
+  void publish_odometry(Nanos now) {
+    const auto& o = world_->odometry();
+    msg::Odometry m;
+    lineup::stamp(m.header(), now, odom_seq_++, "odom");
+    m.pose().x_m(o.pose.x_m);
+    m.pose().y_m(o.pose.y_m);
+    m.pose().theta_rad(o.pose.theta_rad);
+    m.twist().vx_mps(o.v_mps);
+    m.twist().omega_radps(o.omega_rad_s);
+    odom_pub_.publish(m);
+  }
+  void publish_state(Nanos now, std::uint32_t bits) {
+    const auto& limits = world_->robot().params().limits;
+    msg::BaseState m;
+    lineup::stamp(m.header(), now, state_seq_++, "base");
+    m.battery_voltage_v(battery_v_);
+    m.odometer_m(world_->odometry().distance_m);
+    m.v_limit_mps(static_cast<float>(limits.max_speed_mps));
+    m.omega_limit_radps(static_cast<float>(limits.max_rotation_rad_s));
+    m.motors_enabled(1);
+    m.bumped(bits != 0 ? 1 : 0);
+    state_pub_.publish(m);
+  }
+  void publish_bumpers(Nanos now, std::uint32_t bits) {
+    const auto& rp = world_->robot().params();
+    const int n = std::clamp(rp.bump_panels, 0, 12);
+    msg::BumpPanels m;
+    lineup::stamp(m.header(), now, bump_seq_++, "base");
+    for (int i = 0; i < n; ++i) {
+      m.angle_rad()[i] = static_cast<float>(i * 2.0 * std::numbers::pi / n);
+      m.width_rad()[i] = static_cast<float>(2.0 * std::numbers::pi / n);
+      m.pressed()[i] = (bits >> i) & 1U;
+    }
+    m.count(static_cast<std::uint8_t>(n));
+    m.mount_radius_m(static_cast<float>(rp.radius_m));
+    m.mount_height_m(0.10f);
+    bump_pub_.publish(m);
+  }
+  void publish_sonar(Nanos now) {
+    const auto& p = world_->sonar_params();
+    const auto scan = world_->sense_sonar();
+    msg::SonarRing m;
+    lineup::stamp(m.header(), now, sonar_seq_++, "base");
+    const float inf = std::numeric_limits<float>::infinity();
+    std::uint32_t mask = 0;
+    for (std::size_t i = 0; i < 24; ++i) {
+      if (i < scan.ranges_m.size()) {
+        m.range_m()[i] = std::isnan(scan.ranges_m[i]) ? inf : static_cast<float>(scan.ranges_m[i]);
+        m.angle_rad()[i] = static_cast<float>(static_cast<double>(i) * 2.0 * std::numbers::pi / p.count);
+        mask |= 1U << i;
+      } else {
+        m.range_m()[i] = std::numeric_limits<float>::quiet_NaN();
+      }
+    }
+    m.fired_mask(mask);
+    m.mount_radius_m(static_cast<float>(p.ring_radius_m));
+    m.mount_height_m(static_cast<float>(p.height_m));
+    m.beam_width_rad(static_cast<float>(p.beam_width_rad));
+    m.range_min_m(static_cast<float>(p.min_range_m));
+    m.range_max_m(static_cast<float>(p.max_range_m));
+    sonar_pub_.publish(m);
+  }
+  void publish_laser(Nanos now) {
+    const auto& p = world_->laser_params();
+    const auto scan = world_->sense_laser();
+    msg::LaserStripeScan m;
+    lineup::stamp(m.header(), now, laser_seq_++, "base");
+    const auto n = std::min<std::size_t>(scan.ranges_m.size(), m.ranges_m().size());
+    for (std::size_t i = 0; i < n; ++i) {
+      m.ranges_m()[i] = std::isnan(scan.ranges_m[i]) ? std::numeric_limits<float>::infinity()
+                                                     : static_cast<float>(scan.ranges_m[i]);
+    }
+    m.count(static_cast<std::uint32_t>(n));
+    m.angle_min_rad(static_cast<float>(lineup::sim::laser_ray_bearing_rad(p, 0)));
+    m.angle_increment_rad(p.rays > 1 ? static_cast<float>(p.fov_rad / (p.rays - 1)) : 0.0f);
+    m.range_min_m(static_cast<float>(p.min_range_m));
+    m.range_max_m(static_cast<float>(p.max_range_m));
+    m.mount_x_m(static_cast<float>(p.mount_R.x_m));
+    m.mount_height_m(static_cast<float>(p.height_m));
+    laser_pub_.publish(m);
+  }
+  void publish_ground_truth(Nanos now) {
+    const auto rs = world_->robot_state();
+    msg::GroundTruth m;
+    lineup::stamp(m.header(), now, truth_seq_++, "world");
+    m.robot_pose().x_m(rs.pose.x_m);
+    m.robot_pose().y_m(rs.pose.y_m);
+    m.robot_pose().theta_rad(rs.pose.theta_rad);
+    m.robot_twist().vx_mps(rs.v_mps);
+    m.robot_twist().omega_radps(rs.omega_rad_s);
+    if (world_->places().has("point_of_service")) {
+      const auto& pos = world_->places().pose("point_of_service");
+      m.point_of_service().x_m(pos.x_m);
+      m.point_of_service().y_m(pos.y_m);
+      m.point_of_service().theta_rad(pos.theta_rad);
+    }
+    for (const auto& p : world_->people()) {
+      if (m.people().size() >= 64) break;
+      msg::GroundTruthPerson g;
+      g.pose().x_m(p.pose.x_m);
+      g.pose().y_m(p.pose.y_m);
+      g.pose().theta_rad(p.pose.theta_rad);
+      g.chest_a_m(static_cast<float>(p.body.shoulder_width_m / 2));
+      g.chest_b_m(static_cast<float>(p.body.chest_depth_m / 2));
+      g.height_m(static_cast<float>(p.body.height_m));
+      g.id(p.id);
+      g.in_line(p.line_index >= 0 ? 1 : 0);
+      g.line_index(static_cast<std::uint32_t>(std::max(p.line_index, 0)));
+      m.people().push_back(g);
+    }
+    truth_pub_.publish(m);
+  }
+  void publish_cup(Nanos now, bool cup) {
+    msg::CupState m;
+    lineup::stamp(m.header(), now, cup_seq_++, "cup_holder");
+    m.cup_present(cup ? 1 : 0);
+    m.confidence(cup ? 1.0f : 0.0f);
+    m.change_score(cup ? 1.0f : 0.0f);
+    m.threshold(0.5f);
+    m.holder_visible(1);
+    m.reference_valid(1);
+    cup_pub_.publish(m);
+  }
+
+  lineup::Context* ctx_ = nullptr;
+  std::unique_ptr<lineup::sim::World> world_;
+  double rtf_ = 1.0;
+  double battery_v_ = 24.0;
+  Nanos cmd_timeout_{1'000'000'000};
+  std::uint64_t odom_every_ = 2, state_every_ = 10, sonar_every_ = 10, laser_every_ = 10, truth_every_ = 10,
+                cup_every_ = 20;
+  std::uint64_t tick_ = 0;
+  std::uint64_t odom_seq_ = 0, state_seq_ = 0, bump_seq_ = 0, sonar_seq_ = 0, laser_seq_ = 0, truth_seq_ = 0,
+                cup_seq_ = 0;
+  std::uint32_t last_bits_ = 0;
+  bool last_cup_ = false;
+  bool have_cmd_ = false;
+  std::int64_t last_cmd_ns_ = 0;
+  bool running_ = false;
+  bool time_up_logged_ = false;
+  std::chrono::steady_clock::time_point wall_start_;
+  std::int64_t sim_start_ns_ = 0;
+
+  lineup::Publisher<msg::Clock> clock_pub_;
+  lineup::Publisher<msg::GroundTruth> truth_pub_;
+  lineup::Publisher<msg::Odometry> odom_pub_;
+  lineup::Publisher<msg::BaseState> state_pub_;
+  lineup::Publisher<msg::BumpPanels> bump_pub_;
+  lineup::Publisher<msg::SonarRing> sonar_pub_;
+  lineup::Publisher<msg::LaserStripeScan> laser_pub_;
+  lineup::Publisher<msg::CupState> cup_pub_;
+  lineup::Subscription cmd_sub_;
+  lineup::Subscription heard_sub_;
+  lineup::Timer timer_;
+};
+
+}  // namespace sim_component
+
+LINEUP_REGISTER_COMPONENT(sim_component::Simulator)

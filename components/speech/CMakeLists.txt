@@ -1,0 +1,1 @@
+lineup_add_component(speech SOURCES speech.cpp LIBRARIES lineup::hal)
