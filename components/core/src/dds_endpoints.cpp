@@ -228,8 +228,13 @@ class DdsReader final : public detail::Reader,
     if (!ready_.load(std::memory_order_acquire)) return;
     LoanedSamples samples;
     dds::SampleInfoSeq infos;
-    while (reader_->take(samples, infos, 16) == ReturnCode_t::RETCODE_OK) {
-      for (dds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+    // One take usually empties the reader: a sample that arrives after it signals the source
+    // again (the pending flag is cleared before this drain runs), so a second take that would
+    // only answer NO_DATA is skipped unless the batch was full.
+    constexpr std::int32_t kBatch = 16;
+    while (reader_->take(samples, infos, kBatch) == ReturnCode_t::RETCODE_OK) {
+      const auto taken = infos.length();
+      for (dds::LoanableCollection::size_type i = 0; i < taken; ++i) {
         if (!infos[i].valid_data) continue;
         const void* sample = samples.buffer()[i];
         // A plain sample is loaned straight from the writer's shared-memory pool, and the
@@ -245,6 +250,7 @@ class DdsReader final : public detail::Reader,
         if (plain_ && !reader_->is_sample_valid(sample, &infos[i])) count_overwritten();
       }
       reader_->return_loan(samples, infos);
+      if (taken < kBatch) break;
     }
   }
   void count_overwritten() {
