@@ -3,6 +3,8 @@
 //   lineup topic echo TOPIC        print samples (readable text, or --json lines)
 //   lineup topic hz TOPIC          measure the publish rate
 //   lineup host list               hosts and component states, from heartbeats
+#include <signal.h>
+#include <spdlog/spdlog.h>
 #include <lineup/core/context.hpp>
 #include <lineup/core/executor.hpp>
 #include <lineup/core/header.hpp>
@@ -10,8 +12,6 @@
 #include <lineup/core/participant.hpp>
 #include <lineup/msg/type_info.hpp>
 #include <lineup/topics.hpp>
-#include <signal.h>
-#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -59,7 +59,8 @@ std::unique_ptr<lineup::Participant> make_participant(const Common& c, bool obse
 template <class Done>
 void wait_for(std::chrono::duration<double> d, Done done) {
   const auto deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(d);
-  while (!g_interrupted && SteadyClock::now() < deadline && !done()) std::this_thread::sleep_for(20ms);
+  while (!g_interrupted && SteadyClock::now() < deadline && !done())
+    std::this_thread::sleep_for(20ms);
 }
 
 struct TopicRow {
@@ -94,9 +95,11 @@ int topic_list(const Common& c, double wait_s) {
   }
   std::size_t w = 5;
   for (const auto& [name, r] : rows) w = std::max(w, name.size());
-  std::printf("%-*s  %-30s  %7s  %7s\n", static_cast<int>(w), "TOPIC", "TYPE", "WRITERS", "READERS");
+  std::printf("%-*s  %-30s  %7s  %7s\n", static_cast<int>(w), "TOPIC", "TYPE", "WRITERS",
+              "READERS");
   for (const auto& [name, r] : rows) {
-    std::printf("%-*s  %-30s  %7d  %7d\n", static_cast<int>(w), name.c_str(), r.type.c_str(), r.writers, r.readers);
+    std::printf("%-*s  %-30s  %7d  %7d\n", static_cast<int>(w), name.c_str(), r.type.c_str(),
+                r.writers, r.readers);
   }
   return 0;
 }
@@ -118,13 +121,17 @@ Resolved resolve_topic(const lineup::Participant& p, const std::string& topic, d
     return true;
   });
   if (row.type.empty()) {
-    throw std::runtime_error("no writer of topic '" + topic + "' seen in " + std::to_string(timeout_s) + " s");
+    throw std::runtime_error("no writer of topic '" + topic + "' seen in " +
+                             std::to_string(timeout_s) + " s");
   }
   out.type = lineup::msg::find_type(row.type);
-  if (out.type == nullptr) throw std::runtime_error("topic '" + topic + "' has type " + row.type + ", unknown to this tool");
+  if (out.type == nullptr)
+    throw std::runtime_error("topic '" + topic + "' has type " + row.type +
+                             ", unknown to this tool");
   // A reader must not ask for more than the writers offer.
-  out.qos = !row.reliable ? lineup::QosPreset::kSensor
-                          : (row.transient_local ? lineup::QosPreset::kState : lineup::QosPreset::kEvent);
+  out.qos = !row.reliable
+                ? lineup::QosPreset::kSensor
+                : (row.transient_local ? lineup::QosPreset::kState : lineup::QosPreset::kEvent);
   return out;
 }
 
@@ -187,8 +194,9 @@ int topic_hz(const Common& c, const std::string& topic, double duration_s, doubl
     if (total++ > 0) gaps_s.push_back(std::chrono::duration<double>(now - last).count());
     last = now;
   });
-  const auto end = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
-                                            std::chrono::duration<double>(duration_s > 0 ? duration_s : 1e9));
+  const auto end =
+      SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                               std::chrono::duration<double>(duration_s > 0 ? duration_s : 1e9));
   while (!g_interrupted && SteadyClock::now() < end) {
     std::this_thread::sleep_for(std::min<SteadyClock::duration>(1s, end - SteadyClock::now()));
     std::lock_guard<std::mutex> lock(m);
@@ -200,8 +208,9 @@ int topic_hz(const Common& c, const std::string& topic, double duration_s, doubl
       const double mean = sum / static_cast<double>(gaps_s.size());
       for (double g : gaps_s) sq += (g - mean) * (g - mean);
       const auto [mn, mx] = std::minmax_element(gaps_s.begin(), gaps_s.end());
-      std::printf("%s: rate %.3f Hz  min %.4f s  max %.4f s  std %.4f s  window %zu\n", topic.c_str(), 1.0 / mean,
-                  *mn, *mx, std::sqrt(sq / static_cast<double>(gaps_s.size())), gaps_s.size());
+      std::printf("%s: rate %.3f Hz  min %.4f s  max %.4f s  std %.4f s  window %zu\n",
+                  topic.c_str(), 1.0 / mean, *mn, *mx,
+                  std::sqrt(sq / static_cast<double>(gaps_s.size())), gaps_s.size());
     }
     std::fflush(stdout);
   }
@@ -213,22 +222,26 @@ int host_list(const Common& c, double wait_s) {
   ToolNode node(c, false);
   std::mutex m;
   std::map<std::string, std::string> hosts;  // name/pid -> description
-  auto sub = node.context->subscribe(lineup::topics::kHeartbeat, [&](const lineup::msg::Heartbeat& hb) {
-    std::string text = hb.host_name().to_string() + " (pid " + std::to_string(hb.pid()) + ", up " +
-                       std::to_string(static_cast<long>(hb.uptime_s())) + " s)\n";
-    for (const auto& cs : hb.components()) {
-      const auto state = static_cast<lineup::ComponentState>(cs.state());
-      text += "  " + cs.name().to_string() + "  " + cs.type_name().to_string() + "  " + lineup::to_string(state);
-      if (cs.error().size() > 0) text += "  error: " + cs.error().to_string();
-      text += "\n";
-    }
-    std::lock_guard<std::mutex> lock(m);
-    hosts[hb.host_name().to_string() + "/" + std::to_string(hb.pid())] = text;
-  });
+  auto sub =
+      node.context->subscribe(lineup::topics::kHeartbeat, [&](const lineup::msg::Heartbeat& hb) {
+        std::string text = hb.host_name().to_string() + " (pid " + std::to_string(hb.pid()) +
+                           ", up " + std::to_string(static_cast<long>(hb.uptime_s())) + " s)\n";
+        for (const auto& cs : hb.components()) {
+          const auto state = static_cast<lineup::ComponentState>(cs.state());
+          text += "  " + cs.name().to_string() + "  " + cs.type_name().to_string() + "  " +
+                  lineup::to_string(state);
+          if (cs.error().size() > 0) text += "  error: " + cs.error().to_string();
+          text += "\n";
+        }
+        std::lock_guard<std::mutex> lock(m);
+        hosts[hb.host_name().to_string() + "/" + std::to_string(hb.pid())] = text;
+      });
   wait_for(std::chrono::duration<double>(wait_s), [] { return false; });
   sub.reset();
   std::lock_guard<std::mutex> lock(m);
-  if (hosts.empty()) std::printf("no host heard on domain %d in %.1f s\n", node.participant->options().domain_id, wait_s);
+  if (hosts.empty())
+    std::printf("no host heard on domain %d in %.1f s\n", node.participant->options().domain_id,
+                wait_s);
   for (const auto& [key, text] : hosts) std::printf("%s", text.c_str());
   return 0;
 }
@@ -239,7 +252,8 @@ int main(int argc, char** argv) {
   CLI::App app{"lineup: look at a running Lineup system"};
   app.require_subcommand(1);
   Common common;
-  app.add_option("--domain", common.domain, "DDS domain id (default: $LINEUP_DOMAIN or 0)")->check(CLI::Range(0, 232));
+  app.add_option("--domain", common.domain, "DDS domain id (default: $LINEUP_DOMAIN or 0)")
+      ->check(CLI::Range(0, 232));
   app.add_option("--profile", common.profile, "DDS participant profile (default: lineup_loopback)");
   app.add_option("--profiles-file", common.profiles_file, "DDS XML profiles file");
 
@@ -255,14 +269,18 @@ int main(int argc, char** argv) {
   auto* echo = topic->add_subcommand("echo", "print the samples of a topic");
   echo->add_option("topic", topic_name, "topic name")->required();
   echo->add_flag("--json", json, "one JSON object per line");
-  echo->add_option("-n,--count", count, "stop after N samples (0: until Ctrl-C)")->check(CLI::NonNegativeNumber);
-  echo->add_option("--timeout", timeout_s, "how long to wait for a writer (s)")->check(CLI::PositiveNumber);
+  echo->add_option("-n,--count", count, "stop after N samples (0: until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  echo->add_option("--timeout", timeout_s, "how long to wait for a writer (s)")
+      ->check(CLI::PositiveNumber);
 
   double duration_s = 0;
   auto* hz = topic->add_subcommand("hz", "measure the rate of a topic");
   hz->add_option("topic", topic_name, "topic name")->required();
-  hz->add_option("--duration", duration_s, "stop after this many seconds (0: until Ctrl-C)")->check(CLI::NonNegativeNumber);
-  hz->add_option("--timeout", timeout_s, "how long to wait for a writer (s)")->check(CLI::PositiveNumber);
+  hz->add_option("--duration", duration_s, "stop after this many seconds (0: until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  hz->add_option("--timeout", timeout_s, "how long to wait for a writer (s)")
+      ->check(CLI::PositiveNumber);
 
   auto* host = app.add_subcommand("host", "hosts on the domain")->require_subcommand(1);
   double host_wait_s = 2.5;

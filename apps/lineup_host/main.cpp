@@ -1,7 +1,7 @@
 // lineup_host --config deployment.yaml: the composable host process.
-#include <lineup/core/host.hpp>
 #include <signal.h>
 #include <spdlog/spdlog.h>
+#include <lineup/core/host.hpp>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   double run_for_s = 0.0;
   std::string log_level = "info";
   app.add_option("-c,--config", config_path, "deployment YAML file")->required();
-  app.add_option("--domain", domain, "DDS domain id (overrides host.domain)")->check(CLI::Range(0, 232));
+  app.add_option("--domain", domain, "DDS domain id (overrides host.domain)")
+      ->check(CLI::Range(0, 232));
   app.add_option("--run-for", run_for_s, "stop after this many seconds (0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
@@ -47,17 +48,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "lineup_host: %s\n", e.what());
     return 1;
   }
-  spdlog::info("host '{}' running {} component(s) on domain {}", config.name, config.components.size(),
-               config.domain_id);
+  spdlog::info("host '{}' running {} component(s) on domain {}", config.name,
+               config.components.size(), config.domain_id);
 
   int sig = 0;
   if (run_for_s > 0) {
-    timespec timeout{static_cast<time_t>(run_for_s), static_cast<long>((run_for_s - static_cast<time_t>(run_for_s)) * 1e9)};
+    timespec timeout{static_cast<time_t>(run_for_s),
+                     static_cast<long>((run_for_s - static_cast<time_t>(run_for_s)) * 1e9)};
     sig = sigtimedwait(&signals, nullptr, &timeout);
   } else {
     sigwait(&signals, &sig);
   }
-  spdlog::info("host '{}' shutting down{}", config.name, sig > 0 ? (sig == SIGINT ? " (SIGINT)" : " (SIGTERM)") : "");
+  spdlog::info("host '{}' shutting down{}", config.name,
+               sig > 0 ? (sig == SIGINT ? " (SIGINT)" : " (SIGTERM)") : "");
   host.stop();
   bool failed = false;
   for (const auto& s : host.status()) failed |= s.state == lineup::ComponentState::kError;

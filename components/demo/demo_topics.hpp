@@ -3,5 +3,6 @@
 #include <lineup/msg/speech.hpp>
 
 namespace demo {
-inline constexpr lineup::Topic<lineup::msg::SpeechRequest> kChatter{"demo/chatter", lineup::QosPreset::kEvent};
+inline constexpr lineup::Topic<lineup::msg::SpeechRequest> kChatter{"demo/chatter",
+                                                                    lineup::QosPreset::kEvent};
 }  // namespace demo

@@ -5,10 +5,10 @@
 // | demo/chatter | in  | msg::SpeechRequest | event |
 //
 // Parameters: log_every (log one message in N, default 1).
+#include <spdlog/spdlog.h>
 #include <lineup/core/component.hpp>
 #include <lineup/core/header.hpp>
 #include <lineup/msg/speech.hpp>
-#include <spdlog/spdlog.h>
 
 #include "demo_topics.hpp"
 

@@ -6,10 +6,10 @@
 //
 // Parameters: rate_hz (Hz, 0.1..1000, default 2), text (string, default "hello"),
 //             count (messages to send, 0 = forever, default 0).
+#include <spdlog/spdlog.h>
 #include <lineup/core/component.hpp>
 #include <lineup/core/header.hpp>
 #include <lineup/msg/speech.hpp>
-#include <spdlog/spdlog.h>
 
 #include "demo_topics.hpp"
 
@@ -19,11 +19,14 @@ class Talker final : public lineup::Component {
  public:
   void on_configure(lineup::Context& ctx) override {
     ctx_ = &ctx;
-    const double rate_hz = ctx.params().get_in_range<double>("rate_hz", 2.0, 0.1, 1000.0, "publish rate (Hz)");
+    const double rate_hz =
+        ctx.params().get_in_range<double>("rate_hz", 2.0, 0.1, 1000.0, "publish rate (Hz)");
     text_ = ctx.param<std::string>("text", "hello", "text of every message");
-    count_ = ctx.params().get_in_range<int>("count", 0, 0, 1000000, "messages to send, 0 = forever");
+    count_ =
+        ctx.params().get_in_range<int>("count", 0, 0, 1000000, "messages to send, 0 = forever");
     if (text_.size() > 200) ctx.params().fail("text", "must be at most 200 characters");
-    period_ = std::chrono::duration_cast<lineup::Nanos>(std::chrono::duration<double>(1.0 / rate_hz));
+    period_ =
+        std::chrono::duration_cast<lineup::Nanos>(std::chrono::duration<double>(1.0 / rate_hz));
     pub_ = ctx.publisher(kChatter);
   }
   void on_activate() override {

@@ -27,7 +27,8 @@ std::shared_ptr<spdlog::sinks::sink> shared_sink() {
 
 Context::Context(ContextOptions options) : impl_(std::make_unique<Impl>()) {
   impl_->o = std::move(options);
-  if (impl_->o.participant == nullptr || impl_->o.executor == nullptr || impl_->o.clock == nullptr) {
+  if (impl_->o.participant == nullptr || impl_->o.executor == nullptr ||
+      impl_->o.clock == nullptr) {
     throw std::invalid_argument("Context needs a participant, an executor and a clock");
   }
   impl_->logger = std::make_shared<spdlog::logger>(impl_->o.name, shared_sink());
@@ -49,15 +50,15 @@ std::string Context::resolve(std::string_view topic) const {
   return std::string(topic);
 }
 
-std::shared_ptr<detail::Writer> Context::make_writer(std::string_view topic, const msg::TypeInfo& type,
-                                                     QosPreset qos) {
+std::shared_ptr<detail::Writer> Context::make_writer(std::string_view topic,
+                                                     const msg::TypeInfo& type, QosPreset qos) {
   return impl_->o.participant->make_writer(resolve(topic), type, qos);
 }
 
-Subscription Context::make_subscription(std::string_view topic, const msg::TypeInfo& type, QosPreset qos,
-                                        std::function<void(const void*)> on_sample) {
-  return Subscription(
-      impl_->o.participant->make_reader(resolve(topic), type, qos, *impl_->o.executor, std::move(on_sample)));
+Subscription Context::make_subscription(std::string_view topic, const msg::TypeInfo& type,
+                                        QosPreset qos, std::function<void(const void*)> on_sample) {
+  return Subscription(impl_->o.participant->make_reader(resolve(topic), type, qos,
+                                                        *impl_->o.executor, std::move(on_sample)));
 }
 
 Timer Context::timer(Nanos period, std::function<void()> callback) {

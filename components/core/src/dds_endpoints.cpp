@@ -24,16 +24,21 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 std::string_view to_string(QosPreset preset) {
   switch (preset) {
-    case QosPreset::kSensor: return "sensor";
-    case QosPreset::kState: return "state";
-    case QosPreset::kCommand: return "command";
-    case QosPreset::kEvent: return "event";
+    case QosPreset::kSensor:
+      return "sensor";
+    case QosPreset::kState:
+      return "state";
+    case QosPreset::kCommand:
+      return "command";
+    case QosPreset::kEvent:
+      return "event";
   }
   return "?";
 }
 
 std::optional<QosPreset> qos_preset_from_string(std::string_view name) {
-  for (QosPreset p : {QosPreset::kSensor, QosPreset::kState, QosPreset::kCommand, QosPreset::kEvent}) {
+  for (QosPreset p :
+       {QosPreset::kSensor, QosPreset::kState, QosPreset::kCommand, QosPreset::kEvent}) {
     if (to_string(p) == name) return p;
   }
   return std::nullopt;
@@ -64,18 +69,25 @@ struct PresetPolicy {
 
 PresetPolicy policy_of(QosPreset preset) {
   switch (preset) {
-    case QosPreset::kSensor: return {false, false, 4};
-    case QosPreset::kState: return {true, true, 1};
-    case QosPreset::kCommand: return {true, false, 4};
-    case QosPreset::kEvent: return {true, false, 32};
+    case QosPreset::kSensor:
+      return {false, false, 4};
+    case QosPreset::kState:
+      return {true, true, 1};
+    case QosPreset::kCommand:
+      return {true, false, 4};
+    case QosPreset::kEvent:
+      return {true, false, 32};
   }
   return {true, false, 4};
 }
 
 template <class Qos>
-void apply_common(Qos& q, const PresetPolicy& p, const msg::TypeInfo& type, const std::string& shm_dir) {
-  q.reliability().kind = p.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = p.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+void apply_common(Qos& q, const PresetPolicy& p, const msg::TypeInfo& type,
+                  const std::string& shm_dir) {
+  q.reliability().kind =
+      p.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind =
+      p.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
   q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = p.depth;
   q.resource_limits().max_instances = 1;
@@ -91,7 +103,8 @@ void apply_common(Qos& q, const PresetPolicy& p, const msg::TypeInfo& type, cons
 
 }  // namespace
 
-dds::DataWriterQos writer_qos(QosPreset preset, const msg::TypeInfo& type, const std::string& shm_dir) {
+dds::DataWriterQos writer_qos(QosPreset preset, const msg::TypeInfo& type,
+                              const std::string& shm_dir) {
   dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
   const PresetPolicy p = policy_of(preset);
   apply_common(q, p, type, shm_dir);
@@ -99,7 +112,8 @@ dds::DataWriterQos writer_qos(QosPreset preset, const msg::TypeInfo& type, const
   return q;
 }
 
-dds::DataReaderQos reader_qos(QosPreset preset, const msg::TypeInfo& type, const std::string& shm_dir) {
+dds::DataReaderQos reader_qos(QosPreset preset, const msg::TypeInfo& type,
+                              const std::string& shm_dir) {
   dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
   apply_common(q, policy_of(preset), type, shm_dir);
   return q;
@@ -187,7 +201,8 @@ class DdsReader final : public detail::Reader,
     });
     dds::StatusMask mask = dds::StatusMask::data_available();
     mask << dds::StatusMask::sample_lost();
-    reader_ = p_.subscriber->create_datareader(topic_, reader_qos(qos, type, p_.options.shm_dir), this, mask);
+    reader_ = p_.subscriber->create_datareader(topic_, reader_qos(qos, type, p_.options.shm_dir),
+                                               this, mask);
     if (reader_ == nullptr) {
       throw std::runtime_error("Fast DDS refused a reader on topic '" + topic_name_ + "'");
     }
@@ -276,10 +291,9 @@ std::shared_ptr<detail::Writer> Participant::make_writer(std::string_view topic,
   return std::make_shared<DdsWriter>(*impl_, std::string(topic), type, qos);
 }
 
-std::shared_ptr<detail::Reader> Participant::make_reader(std::string_view topic,
-                                                         const msg::TypeInfo& type, QosPreset qos,
-                                                         Executor& executor,
-                                                         std::function<void(const void*)> on_sample) {
+std::shared_ptr<detail::Reader> Participant::make_reader(
+    std::string_view topic, const msg::TypeInfo& type, QosPreset qos, Executor& executor,
+    std::function<void(const void*)> on_sample) {
   auto reader = std::make_shared<DdsReader>(*impl_, std::string(topic), type, std::move(on_sample));
   reader->start(executor, type, qos);
   return reader;

@@ -6,13 +6,13 @@
 #include <unistd.h>
 
 #include <cstdlib>
-#include <filesystem>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <set>
@@ -80,8 +80,8 @@ std::string default_profiles_file() {
 
 class GraphListener final : public dds::DomainParticipantListener {
  public:
-  void on_participant_discovery(dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(
+      dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
     std::lock_guard<std::mutex> lock(mutex_);
     std::ostringstream guid;
@@ -98,12 +98,14 @@ class GraphListener final : public dds::DomainParticipantListener {
   void on_publisher_discovery(dds::DomainParticipant*,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
-    update(info.info, true, info.status == S::DISCOVERED_WRITER || info.status == S::CHANGED_QOS_WRITER);
+    update(info.info, true,
+           info.status == S::DISCOVERED_WRITER || info.status == S::CHANGED_QOS_WRITER);
   }
   void on_subscriber_discovery(dds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo;
-    update(info.info, false, info.status == S::DISCOVERED_READER || info.status == S::CHANGED_QOS_READER);
+    update(info.info, false,
+           info.status == S::DISCOVERED_READER || info.status == S::CHANGED_QOS_READER);
   }
 
   std::vector<EndpointInfo> endpoints() const {
@@ -154,7 +156,9 @@ class GraphListener final : public dds::DomainParticipantListener {
 ShmDirectory::ShmDirectory(std::string path) : path_(std::move(path)) {
   std::error_code ec;
   std::filesystem::create_directories(path_, ec);
-  if (ec) throw std::runtime_error("cannot create data-sharing directory '" + path_ + "': " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create data-sharing directory '" + path_ +
+                             "': " + ec.message());
   lock_fd_ = ::open((path_ + "/.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
   if (lock_fd_ < 0) throw std::runtime_error("cannot open lock file in '" + path_ + "'");
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) == 0) {
@@ -208,8 +212,8 @@ Participant::Impl::Impl(const ParticipantOptions& o) : options(o) {
   }
   qos.name(options.name);
   if (options.observe_graph) graph = std::make_unique<GraphListener>();
-  participant = factory->create_participant(options.domain_id, qos, graph.get(),
-                                            dds::StatusMask::none());
+  participant =
+      factory->create_participant(options.domain_id, qos, graph.get(), dds::StatusMask::none());
   if (participant == nullptr) {
     throw std::runtime_error("Fast DDS refused to create a participant with profile '" +
                              options.profile + "' on domain " + std::to_string(options.domain_id));

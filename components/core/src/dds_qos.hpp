@@ -15,9 +15,11 @@ struct TypeInfo;
 }
 
 // Data-sharing is automatic in `shm_dir` for bounded types (off with LINEUP_DATA_SHARING=off).
-LINEUP_EXPORT eprosima::fastdds::dds::DataWriterQos writer_qos(QosPreset preset, const msg::TypeInfo& type,
+LINEUP_EXPORT eprosima::fastdds::dds::DataWriterQos writer_qos(QosPreset preset,
+                                                               const msg::TypeInfo& type,
                                                                const std::string& shm_dir);
-LINEUP_EXPORT eprosima::fastdds::dds::DataReaderQos reader_qos(QosPreset preset, const msg::TypeInfo& type,
+LINEUP_EXPORT eprosima::fastdds::dds::DataReaderQos reader_qos(QosPreset preset,
+                                                               const msg::TypeInfo& type,
                                                                const std::string& shm_dir);
 
 }  // namespace lineup

@@ -56,7 +56,8 @@ struct Executor::Impl : std::enable_shared_from_this<Executor::Impl> {
 };
 
 struct Executor::Impl::SourceImpl final : Executor::Source {
-  SourceImpl(std::weak_ptr<Impl> e, std::function<void()> d) : executor(std::move(e)), drain(std::move(d)) {}
+  SourceImpl(std::weak_ptr<Impl> e, std::function<void()> d)
+      : executor(std::move(e)), drain(std::move(d)) {}
   void signal() override {
     if (pending.exchange(true, std::memory_order_acq_rel)) return;  // already queued
     auto e = executor.lock();
@@ -133,7 +134,8 @@ void Executor::Impl::loop() {
       continue;
     }
     // Timers: the earliest due one runs; otherwise sleep until the earliest wall deadline.
-    const Nanos steady_now = std::chrono::duration_cast<Nanos>(SteadyClock::now().time_since_epoch());
+    const Nanos steady_now =
+        std::chrono::duration_cast<Nanos>(SteadyClock::now().time_since_epoch());
     const Nanos clock_now = clock.now();
     std::shared_ptr<TimerImpl> due;
     Nanos earliest_wall = Nanos::max();
@@ -169,9 +171,14 @@ void Executor::Impl::loop() {
       continue;
     }
     woken = false;
-    auto pred = [&] { return !running || woken || !tasks.empty() || (dispatching && !ready.empty()); };
+    auto pred = [&] {
+      return !running || woken || !tasks.empty() || (dispatching && !ready.empty());
+    };
     if (earliest_wall != Nanos::max()) {
-      cv.wait_until(lock, SteadyClock::time_point(std::chrono::duration_cast<SteadyClock::duration>(earliest_wall)), pred);
+      cv.wait_until(
+          lock,
+          SteadyClock::time_point(std::chrono::duration_cast<SteadyClock::duration>(earliest_wall)),
+          pred);
     } else if (has_clock_timer) {
       // Simulated time wakes us through the clock listener; the cap is only a safety net.
       cv.wait_for(lock, std::chrono::milliseconds(200), pred);
@@ -265,7 +272,8 @@ std::shared_ptr<Executor::Source> Executor::add_source(std::function<void()> dra
   return source;
 }
 
-std::shared_ptr<detail::TimerEntry> Executor::add_timer(Nanos period, std::function<void()> fn, bool wall) {
+std::shared_ptr<detail::TimerEntry> Executor::add_timer(Nanos period, std::function<void()> fn,
+                                                        bool wall) {
   if (period <= Nanos::zero()) throw std::invalid_argument("timer period must be positive");
   auto timer = std::make_shared<Impl::TimerImpl>();
   timer->executor = impl_;
@@ -289,7 +297,8 @@ void Executor::set_dispatching(bool on) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     if (on && !impl_->dispatching) {
       // Timers start their period afresh when dispatching resumes.
-      const Nanos steady_now = std::chrono::duration_cast<Nanos>(SteadyClock::now().time_since_epoch());
+      const Nanos steady_now =
+          std::chrono::duration_cast<Nanos>(SteadyClock::now().time_since_epoch());
       const Nanos clock_now = impl_->clock.now();
       for (auto& t : impl_->timers) t->next = (t->wall ? steady_now : clock_now) + t->period;
     }

@@ -20,12 +20,18 @@ namespace lineup {
 
 const char* to_string(ComponentState state) {
   switch (state) {
-    case ComponentState::kUnloaded: return "unloaded";
-    case ComponentState::kUnconfigured: return "unconfigured";
-    case ComponentState::kInactive: return "inactive";
-    case ComponentState::kActive: return "active";
-    case ComponentState::kFinalized: return "finalized";
-    case ComponentState::kError: return "error";
+    case ComponentState::kUnloaded:
+      return "unloaded";
+    case ComponentState::kUnconfigured:
+      return "unconfigured";
+    case ComponentState::kInactive:
+      return "inactive";
+    case ComponentState::kActive:
+      return "active";
+    case ComponentState::kFinalized:
+      return "finalized";
+    case ComponentState::kError:
+      return "error";
   }
   return "?";
 }
@@ -47,27 +53,30 @@ std::vector<std::string> search_dirs(const HostConfig& config) {
     }
   }
   dirs.push_back(executable_dir() + "/../lib/lineup/components");  // installed layout
-  dirs.push_back(LINEUP_BUILD_COMPONENT_DIR);                       // build tree
+  dirs.push_back(LINEUP_BUILD_COMPONENT_DIR);                      // build tree
   return dirs;
 }
 
 std::string find_library(const ComponentConfig& c, const HostConfig& config) {
   if (c.library.find('/') != std::string::npos) {
     if (!std::filesystem::exists(c.library)) {
-      throw std::runtime_error("component '" + c.name + "': library '" + c.library + "' does not exist");
+      throw std::runtime_error("component '" + c.name + "': library '" + c.library +
+                               "' does not exist");
     }
     return c.library;
   }
   std::string looked;
   for (const auto& dir : search_dirs(config)) {
-    for (const std::string& file : {"liblineup_" + c.library + ".so", "lib" + c.library + ".so", c.library}) {
+    for (const std::string& file :
+         {"liblineup_" + c.library + ".so", "lib" + c.library + ".so", c.library}) {
       const std::string path = dir + "/" + file;
-      if (std::filesystem::is_regular_file(path)) return std::filesystem::weakly_canonical(path).string();
+      if (std::filesystem::is_regular_file(path))
+        return std::filesystem::weakly_canonical(path).string();
     }
     looked += "\n  " + dir;
   }
-  throw std::runtime_error("component '" + c.name + "': library '" + c.library + "' not found; looked for liblineup_" +
-                           c.library + ".so in:" + looked);
+  throw std::runtime_error("component '" + c.name + "': library '" + c.library +
+                           "' not found; looked for liblineup_" + c.library + ".so in:" + looked);
 }
 
 // An open plugin library. dlclose()s when destroyed: destroy its component first.
@@ -76,21 +85,24 @@ class Plugin {
   Plugin(const std::string& instance, const std::string& path) : path_(path) {
     handle_ = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle_ == nullptr) {
-      throw std::runtime_error("component '" + instance + "': cannot load '" + path + "': " + ::dlerror());
+      throw std::runtime_error("component '" + instance + "': cannot load '" + path +
+                               "': " + ::dlerror());
     }
     using EntryFn = const LineupComponentEntry* (*)();
     auto fn = reinterpret_cast<EntryFn>(::dlsym(handle_, LINEUP_COMPONENT_ENTRY_SYMBOL));
     if (fn == nullptr) {
       ::dlclose(handle_);
-      throw std::runtime_error("component '" + instance + "': '" + path + "' has no " LINEUP_COMPONENT_ENTRY_SYMBOL
+      throw std::runtime_error("component '" + instance + "': '" + path +
+                               "' has no " LINEUP_COMPONENT_ENTRY_SYMBOL
                                " entry point (is LINEUP_REGISTER_COMPONENT in its .cpp?)");
     }
     entry_ = fn();
     if (entry_ == nullptr || entry_->abi_version != kComponentAbiVersion) {
       const auto abi = entry_ ? entry_->abi_version : 0U;
       ::dlclose(handle_);
-      throw std::runtime_error("component '" + instance + "': '" + path + "' was built for component ABI " +
-                               std::to_string(abi) + ", this host has ABI " + std::to_string(kComponentAbiVersion) +
+      throw std::runtime_error("component '" + instance + "': '" + path +
+                               "' was built for component ABI " + std::to_string(abi) +
+                               ", this host has ABI " + std::to_string(kComponentAbiVersion) +
                                ": rebuild it against this SDK");
     }
   }
@@ -150,8 +162,8 @@ struct Host::Impl {
     try {
       s.executor->run_sync(fn, timeout());
     } catch (const std::exception& e) {
-      const std::string message = "component '" + s.config.name + "' (" + s.type_name + ") failed to " + what +
-                                  ": " + e.what();
+      const std::string message = "component '" + s.config.name + "' (" + s.type_name +
+                                  ") failed to " + what + ": " + e.what();
       s.set_error(message);
       throw std::runtime_error(message);
     }
@@ -178,7 +190,8 @@ struct Host::Impl {
     slot->context = std::make_unique<Context>(std::move(o));
     const auto& entry = slot->plugin->entry();
     slot->executor->run_sync([&] { raw->component = entry.create(); }, timeout());
-    if (slot->component == nullptr) throw std::runtime_error("component '" + cc.name + "': its factory returned null");
+    if (slot->component == nullptr)
+      throw std::runtime_error("component '" + cc.name + "': its factory returned null");
     slot->state = ComponentState::kUnconfigured;
     slots.push_back(std::move(slot));
   }
@@ -214,7 +227,8 @@ struct Host::Impl {
         s.executor->set_dispatching(false);
         if (st == ComponentState::kActive) s.component->on_deactivate();
       });
-      if (st == ComponentState::kActive || st == ComponentState::kInactive || st == ComponentState::kError) {
+      if (st == ComponentState::kActive || st == ComponentState::kInactive ||
+          st == ComponentState::kError) {
         step("cleanup", [&] { s.component->on_cleanup(); });
       }
       step("destroy", [&] {
@@ -234,7 +248,8 @@ struct Host::Impl {
     stamp(hb.header(), clock->now(), heartbeat_seq++, "");
     hb.host_name(config.name);
     hb.pid(static_cast<std::uint32_t>(::getpid()));
-    hb.uptime_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - started_at).count());
+    hb.uptime_s(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_at).count());
     for (const auto& s : slots) {
       msg::ComponentStatus cs;
       cs.name(s->config.name);
@@ -286,9 +301,10 @@ void Host::start() {
         sim->set(Nanos(static_cast<long long>(c.now_ns())));
       });
     }
-    m.heartbeat_timer = host_context.wall_timer(
-        std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(m.config.heartbeat_period_s)),
-        [&m] { m.publish_heartbeat(); });
+    m.heartbeat_timer =
+        host_context.wall_timer(std::chrono::duration_cast<Nanos>(
+                                    std::chrono::duration<double>(m.config.heartbeat_period_s)),
+                                [&m] { m.publish_heartbeat(); });
     m.host_executor->set_dispatching(true);
 
     for (const auto& cc : m.config.components) m.load(cc);

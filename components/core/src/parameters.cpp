@@ -22,14 +22,22 @@ namespace {
 
 template <class T>
 std::string type_name() {
-  if constexpr (std::is_same_v<T, bool>) return "bool";
-  else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::int64_t>) return "int";
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return "unsigned int";
-  else if constexpr (std::is_floating_point_v<T>) return "number";
-  else if constexpr (std::is_same_v<T, std::string>) return "string";
-  else if constexpr (std::is_same_v<T, std::vector<double>>) return "list of numbers";
-  else if constexpr (std::is_same_v<T, std::vector<int>>) return "list of ints";
-  else return "list of strings";
+  if constexpr (std::is_same_v<T, bool>)
+    return "bool";
+  else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::int64_t>)
+    return "int";
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return "unsigned int";
+  else if constexpr (std::is_floating_point_v<T>)
+    return "number";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return "string";
+  else if constexpr (std::is_same_v<T, std::vector<double>>)
+    return "list of numbers";
+  else if constexpr (std::is_same_v<T, std::vector<int>>)
+    return "list of ints";
+  else
+    return "list of strings";
 }
 
 template <class T>
@@ -38,7 +46,8 @@ std::string to_yaml_text(const T& value) {
     char buf[64];
     auto r = std::to_chars(buf, buf + sizeof buf, value);  // shortest text that reads back the same
     return std::string(buf, r.ptr);
-  } else if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<int>>) {
+  } else if constexpr (std::is_same_v<T, std::vector<double>> ||
+                       std::is_same_v<T, std::vector<int>>) {
     std::string out = "[";
     for (std::size_t i = 0; i < value.size(); ++i) out += (i ? ", " : "") + to_yaml_text(value[i]);
     return out + "]";
@@ -55,7 +64,8 @@ bool convert_strict(const YAML::Node& node, T& out) {
     if (!node.IsScalar()) return false;
     out = node.Scalar();
     return true;
-  } else if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<int>> ||
+  } else if constexpr (std::is_same_v<T, std::vector<double>> ||
+                       std::is_same_v<T, std::vector<int>> ||
                        std::is_same_v<T, std::vector<std::string>>) {
     if (!node.IsSequence()) return false;
     T result;
@@ -91,13 +101,15 @@ bool convert_strict(const YAML::Node& node, T& out) {
 
 Parameters::Parameters() : impl_(std::make_unique<Impl>()) {}
 
-Parameters::Parameters(std::string owner, const std::string& yaml) : impl_(std::make_unique<Impl>()) {
+Parameters::Parameters(std::string owner, const std::string& yaml)
+    : impl_(std::make_unique<Impl>()) {
   impl_->owner = std::move(owner);
   if (yaml.empty()) return;
   try {
     impl_->root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
-    throw ConfigError("component '" + impl_->owner + "': parameters are not valid YAML: " + e.what());
+    throw ConfigError("component '" + impl_->owner +
+                      "': parameters are not valid YAML: " + e.what());
   }
   if (!impl_->root.IsNull() && !impl_->root.IsMap()) {
     throw ConfigError("component '" + impl_->owner + "': 'parameters' must be a map of key: value");
@@ -167,17 +179,17 @@ void Parameters::check_all_declared() const {
   for (const auto& k : unknown) list += (list.empty() ? "'" : ", '") + k + "'";
   std::string known;
   for (const auto& p : impl_->declared) known += (known.empty() ? "" : ", ") + p.key;
-  throw ConfigError("component '" + impl_->owner + "': unknown parameter " + list +
-                    (known.empty() ? std::string(" (it takes no parameters)")
-                                   : " (known: " + known + ")"));
+  throw ConfigError(
+      "component '" + impl_->owner + "': unknown parameter " + list +
+      (known.empty() ? std::string(" (it takes no parameters)") : " (known: " + known + ")"));
 }
 
 const std::vector<ParameterInfo>& Parameters::declared() const { return impl_->declared; }
 const std::string& Parameters::owner() const { return impl_->owner; }
 
-#define LINEUP_PARAM_INSTANTIATE(T)                                                              \
-  template LINEUP_EXPORT T Parameters::get<T>(std::string_view, const T&, std::string_view);     \
-  template LINEUP_EXPORT T Parameters::get_in_range<T>(std::string_view, const T&, const T&,     \
+#define LINEUP_PARAM_INSTANTIATE(T)                                                          \
+  template LINEUP_EXPORT T Parameters::get<T>(std::string_view, const T&, std::string_view); \
+  template LINEUP_EXPORT T Parameters::get_in_range<T>(std::string_view, const T&, const T&, \
                                                        const T&, std::string_view);
 LINEUP_PARAM_INSTANTIATE(bool)
 LINEUP_PARAM_INSTANTIATE(int)

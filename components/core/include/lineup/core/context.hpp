@@ -63,11 +63,10 @@ class LINEUP_EXPORT Context {
   // the call: it may point into shared memory.
   template <class T, class F>
   Subscription subscribe(const Topic<T>& topic, F&& callback) {
-    return make_subscription(
-        topic.name, msg::type_info<T>(), topic.qos,
-        [cb = std::forward<F>(callback)](const void* sample) mutable {
-          cb(*static_cast<const T*>(sample));
-        });
+    return make_subscription(topic.name, msg::type_info<T>(), topic.qos,
+                             [cb = std::forward<F>(callback)](const void* sample) mutable {
+                               cb(*static_cast<const T*>(sample));
+                             });
   }
 
   // Periodic timer on the component's clock (simulated time in simulation).

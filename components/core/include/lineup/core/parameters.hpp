@@ -29,7 +29,7 @@ struct ParameterInfo {
   std::string value;          // effective value, as YAML text
   std::string default_value;  // as YAML text
   std::string description;
-  bool from_config = false;   // given in the deployment file (not the default)
+  bool from_config = false;  // given in the deployment file (not the default)
 };
 
 class LINEUP_EXPORT Parameters {

@@ -31,8 +31,8 @@ struct ParticipantOptions {
   // Empty: LINEUP_DDS_PROFILES from the environment, else the project's config/dds/lineup.xml
   // (installed beside the binaries, or in the source tree for build-tree runs).
   std::string profiles_file;
-  // Directory for data-sharing pools. Empty: $LINEUP_SHM_DIR, else /dev/shm/lineup_<uid>. Stale pools in it are
-  // removed when no other process uses the directory.
+  // Directory for data-sharing pools. Empty: $LINEUP_SHM_DIR, else /dev/shm/lineup_<uid>. Stale
+  // pools in it are removed when no other process uses the directory.
   std::string shm_dir;
   // Keep a table of discovered participants, writers and readers (for tools).
   bool observe_graph = false;
