@@ -19,7 +19,6 @@ Bumpers::~Bumpers() = default;
 PanTilt::~PanTilt() = default;
 Speech::~Speech() = default;
 Camera::~Camera() = default;
-StereoCamera::~StereoCamera() = default;
 CupDetector::~CupDetector() = default;
 
 RangeRingGeometry RangeRingGeometry::xavier() {
