@@ -1,0 +1,226 @@
+#pragma once
+// Stereo people detection (paper, Section 3.1 and Table 1): position and body orientation of
+// every person in view, from a rectified mono8 stereo pair. A plain library: no middleware.
+//
+// Pipeline, one stage per entry in StageTimings:
+//   1. disparity     OpenCV StereoSGBM or StereoBM on the rectified pair (DisparityConfig).
+//   2. distance map  the paper's equation (1). Our reading of it: x_i (horizontal) and z_i
+//                    (vertical) span a front-view grid of 1 cm cells, and each cell holds ONE
+//                    depth y_i ("only one data point (y_i) exists in each x_i-z_i grid", Figure 6:
+//                    "only one data point is available in the y_i (depth) direction"). So the map
+//                    is a metric range image, not a top-down occupancy picture: cell (x, h) holds
+//                    the forward distance of the nearest surface seen there. We use the pinhole
+//                    form x = (u - cx) z / f (the paper's "(y_i + f)" measures from the image
+//                    plane; the f is negligible beside metres), a level frame (camera frame turned
+//                    by the tilt so that its y is vertical) and heights above the floor.
+//                    Per cell: the mean depth of the pixels within cell_merge_gap_m of the nearest.
+//   3. smoothing     each cell becomes the mean of its 8 neighbours, ignoring neighbours whose
+//                    depth differs by more than smoothing_gap_m from the cell's (keeps the edges
+//                    of overlapping people); empty cells with >= fill_min_neighbours consistent
+//                    neighbours are filled. Points beyond max_depth_m never enter the map.
+//   4. clustering    cells within cluster_link_m of each other in 3-D are connected
+//                    (union-find on the grid); clusters below min_cluster_cells are dropped.
+//   5. body levels   head top = highest cell, neck = narrowest row below it, nose midway,
+//                    chest chest_below_neck_m below the neck; clusters too low or clipped by the
+//                    top of the grid (walls) are dropped.
+//   6. hough         chest ellipse of fixed semi-axes: orientation_planes planes over 180 degrees,
+//                    cell_m grid, each data point votes for the centres of the ellipses through
+//                    it along the arc the camera can see (cut at the tangents from the camera),
+//                    rims widened by a Gaussian of rim_sigma_m (weight falls off from the rim's
+//                    centre). The head circle the same way, in one plane.
+//   7. orientation   the facing direction is the ellipse's minor axis, its sign chosen so that
+//                    the head centre lies ahead of the chest centre.
+//
+// Frames: the camera optical frame C has x right, y down, z forward. The level frame L shares its
+// origin and x axis and is turned by the tilt (> 0 looks down) so that its y points straight down
+// and its z forward along the floor. With tilt 0, L = C. Orientations are angles in L's x-z
+// plane: orientation_rad = atan2(facing_x, facing_z), 0 = facing away from the camera (its back
+// is seen), +pi/2 = facing +x (right in the image), +-pi = facing the camera.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace lineup::people_detection {
+
+enum class MatcherKind : std::uint8_t { kSgbm, kBm };
+
+struct DisparityConfig {
+  MatcherKind matcher = MatcherKind::kSgbm;
+  int num_disparities = 64;        // px, a positive multiple of 16 (64: down to 0.94 m at f b = 60)
+  int block_size_px = 7;           // odd, 3..21 (StereoBM: 5..21)
+  int uniqueness_ratio_pct = 10;   // 0..100
+  int speckle_window_px = 100;     // 0 = no speckle filter
+  int speckle_range_px = 2;        // px
+  int disp12_max_diff_px = 1;      // left-right check; < 0 = off
+};
+
+struct DetectorConfig {
+  DisparityConfig disparity;
+
+  // Distance map.
+  double cell_m = 0.01;           // grid cell edge (x and height), and Hough grid
+  double max_lateral_m = 2.5;     // |x| beyond this is outside the map
+  double min_height_m = 0.20;     // points lower than this above the floor are dropped (floor)
+  double max_height_m = 2.30;     // ... higher than this (ceiling)
+  double min_depth_m = 0.5;       // forward distance range kept
+  double max_depth_m = 4.0;
+  double cell_merge_gap_m = 0.05;  // pixels of a cell within this of its nearest are averaged
+
+  // Smoothing.
+  double smoothing_gap_m = 0.10;  // neighbours deeper or nearer than this are ignored
+  int fill_min_neighbours = 4;    // empty cell filled when this many neighbours agree (1..8)
+
+  // Clustering.
+  double cluster_link_m = 0.05;    // 3-D distance that connects two cells
+  int min_cluster_cells = 1500;    // smaller clusters are dropped (a person is ~6000 cells)
+
+  // Body levels.
+  double min_person_top_m = 1.20;   // highest point above the floor: lower is not a person
+  double max_person_top_m = 2.20;   // higher is not a person (and max_height_m clips walls)
+  double neck_search_from_m = 0.12;  // neck searched from this far below the top ...
+  double neck_search_to_m = 0.55;    // ... to this far (hats included)
+  double chest_below_neck_m = 0.20;
+  double slice_half_height_m = 0.015;  // chest and nose slices: rows within this of the level
+  int min_slice_points = 12;           // fewer points in the chest slice: no detection
+  double max_slice_width_m = 0.9;      // a wider chest slice is not a person
+
+  // Hough transform.
+  double chest_semi_major_m = 0.28;  // fixed ellipse: half the shoulder width plus the arms
+  double chest_semi_minor_m = 0.12;  // (half the chest depth)
+  int orientation_planes = 12;       // over 180 degrees (12: 15 degree steps)
+  double rim_sigma_m = 0.025;        // Gaussian widening of the rims (standard deviation)
+  double head_radius_m = 0.09;
+  int min_head_points = 5;           // fewer in the nose slice: head not found, facing unknown
+  double min_chest_score = 0.25;     // normalised Hough peak (1 = all points on one rim)
+
+  // Throws std::invalid_argument naming the field and the expected range.
+  void validate() const;
+};
+
+// A mono8 image, row-major, no padding: pixel (u, v) is data[v * width_px + u].
+struct MonoImageView {
+  int width_px = 0;
+  int height_px = 0;
+  std::span<const std::uint8_t> data;
+};
+
+// Disparity in pixels, row-major like MonoImageView; <= 0 or non-finite = invalid.
+struct DisparityImage {
+  int width_px = 0;
+  int height_px = 0;
+  std::vector<float> disparity_px;
+};
+
+// The rectified pair's geometry (both cameras share it; the right is baseline_m along +x).
+struct StereoGeometry {
+  double focal_px = 500.0;
+  double cx_px = -1.0;  // < 0: (width - 1) / 2
+  double cy_px = -1.0;  // < 0: (height - 1) / 2
+  double baseline_m = 0.12;
+};
+
+// Where the left camera's optical centre is relative to the floor.
+struct CameraLevel {
+  double height_m = 1.20;  // above the floor
+  double tilt_rad = 0.0;   // > 0 looks down
+};
+
+enum class Facing : std::uint8_t {
+  kUnknown = 0,  // head not found: the facing direction is the minor axis with an arbitrary sign
+  kFront = 1,    // the person faces the camera (within 90 degrees): we see the front
+  kBack = 2,     // we see the back
+};
+
+struct ChestEllipse {
+  double x_m = 0.0;  // centre, level frame
+  double z_m = 0.0;
+  double semi_major_m = 0.0;
+  double semi_minor_m = 0.0;
+  double angle_rad = 0.0;  // major axis from L's +x towards +z, [0, pi)
+  double score = 0.0;      // normalised Hough peak, ~0..1
+};
+
+struct HeadCircle {
+  bool found = false;
+  double x_m = 0.0;  // centre, level frame
+  double z_m = 0.0;
+  double radius_m = 0.0;
+  double score = 0.0;
+};
+
+struct Detection {
+  double x_m = 0.0;  // chest ellipse centre in the level frame (x right, z forward)
+  double z_m = 0.0;
+  double p_C_x_m = 0.0;  // the same point (at chest height) in the camera frame
+  double p_C_y_m = 0.0;
+  double p_C_z_m = 0.0;
+  double height_m = 0.0;        // highest point above the floor (hat included)
+  double neck_height_m = 0.0;
+  double chest_height_m = 0.0;
+  double orientation_rad = 0.0;  // atan2(facing_x, facing_z), (-pi, pi]
+  double facing_x = 0.0;         // unit facing direction in L's x-z plane
+  double facing_z = 1.0;
+  Facing facing = Facing::kUnknown;
+  double facing_confidence = 0.0;  // 0..1, from the head offset along the minor axis
+  ChestEllipse chest;
+  HeadCircle head;
+  double confidence = 0.0;  // 0..1
+  int cluster_cells = 0;
+};
+
+struct StageTimings {
+  std::chrono::nanoseconds disparity{0};
+  std::chrono::nanoseconds distance_map{0};
+  std::chrono::nanoseconds smoothing{0};
+  std::chrono::nanoseconds clustering{0};
+  std::chrono::nanoseconds body_levels{0};
+  std::chrono::nanoseconds hough{0};
+  std::chrono::nanoseconds total{0};
+};
+
+enum class Status : std::uint8_t { kOk = 0, kBadInput = 1, kMatcherFailed = 2 };
+
+struct DetectionResult {
+  Status status = Status::kOk;
+  std::string reason;  // why, when status != kOk
+  std::vector<Detection> people;
+  StageTimings timings;
+  int clusters = 0;      // clusters above min_cluster_cells, before the person checks
+  int map_cells = 0;     // filled cells of the smoothed distance map
+};
+
+// Not thread-safe: one detector per thread (it keeps its matcher and scratch buffers).
+class PeopleDetector {
+ public:
+  // Throws std::invalid_argument for an invalid config.
+  explicit PeopleDetector(DetectorConfig config = {});
+  ~PeopleDetector();
+  PeopleDetector(const PeopleDetector&) = delete;
+  PeopleDetector& operator=(const PeopleDetector&) = delete;
+  PeopleDetector(PeopleDetector&&) noexcept;
+  PeopleDetector& operator=(PeopleDetector&&) noexcept;
+
+  const DetectorConfig& config() const;
+
+  // Bad input (empty or mismatched images, too small for the matcher, non-finite or
+  // non-positive geometry) is a value: status kBadInput and no people, never an exception.
+  DetectionResult detect(const MonoImageView& left, const MonoImageView& right,
+                         const StereoGeometry& geometry, const CameraLevel& level = {});
+  // Stages 2-7 on a disparity image (left camera).
+  DetectionResult detect(const DisparityImage& disparity, const StereoGeometry& geometry,
+                         const CameraLevel& level = {});
+
+  // Stage 1 alone (empty image with status in `result` on bad input).
+  DisparityImage compute_disparity(const MonoImageView& left, const MonoImageView& right,
+                                   DetectionResult* result = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lineup::people_detection
