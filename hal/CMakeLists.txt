@@ -7,6 +7,7 @@ add_library(lineup_hal SHARED
   src/devices.cpp
   src/registry.cpp
   src/sim_base.cpp
+  src/sim_camera.cpp
   src/sim_devices.cpp
 )
 add_library(lineup::hal ALIAS lineup_hal)

@@ -13,28 +13,46 @@
 // | sim/base/sonar   | out | msg::SonarRing       | sensor  | sonar_rate_hz (10 Hz)        | m; +inf = no echo      |
 // | sim/base/laser   | out | msg::LaserStripeScan | sensor  | laser_rate_hz (10 Hz)        | m; +inf = no return    |
 // | sim/cup/state    | out | msg::CupState        | state   | 5 Hz, and on change          | the World's cup holder |
+// | sim/camera/stereo | out | msg::StereoFrame    | sensor  | camera_rate_hz (5 Hz; 0 off) | rendered pair, loaned; stamp = time shown |
+// | sim/head/state   | in  | msg::PanTiltState    | state   | from the sim PanTilt backend | head pan/tilt for the cameras |
 // | sim/base/cmd     | in  | msg::VelocityCommand | command | from the sim base backend    | m/s, rad/s             |
 // | sim/speech/heard | in  | msg::SpeechRequest   | event   | from the sim speech backend  | what the attendant hears |
 //
 // Parameters: scenario (path; relative: against the source tree's config/), real_time_factor
 // (0 = as fast as possible, default 1), odom_rate_hz, sonar_rate_hz, laser_rate_hz,
-// ground_truth_rate_hz, cmd_timeout_s (device watchdog, default 1.0 s), battery_v.
+// ground_truth_rate_hz, cmd_timeout_s (device watchdog, default 1.0 s), battery_v; cameras:
+// camera_rate_hz (5, simulated time; 0 = no images), camera_width_px (640), camera_height_px
+// (480), camera_focal_px (500), camera_baseline_m (0.12), camera_noise_sigma (2 grey levels),
+// camera_tilt_axis_z_m (1.20), camera_threads (1).
 //
-// TODO(issue 3, renderer): camera images (stereo pair, cup-holder camera) once hal/sim/render
-// is in the build; until then no images are published, and sim/head/state is not consumed.
+// Cameras: at each camera tick the step loop snapshots the world (people, robot pose, head
+// state) and hands it to a render thread; stepping goes on meanwhile, but not past the next
+// camera tick while the previous pair is still being rendered, so every tick gives exactly one
+// frame (deterministic) and a slow render slows simulated time instead of dropping frames. The
+// executor only copies the finished pair into a loan and publishes it. Nothing is rendered while
+// sim/camera/stereo has no reader. The World never depends on the images: its trace stays the same.
+//
+// TODO(issue 3): the cup-holder camera image (render_cup_holder); sim/cup/state is published.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numbers>
+#include <optional>
+#include <thread>
+#include <vector>
 
 #include <lineup/core/component.hpp>
 #include <lineup/core/header.hpp>
 #include <lineup/topics.hpp>
 #include <spdlog/spdlog.h>
 
+#include "lineup/sim/render/stereo_renderer.hpp"
 #include "lineup/sim/scenario.hpp"
 #include "lineup/sim/world.hpp"
 
@@ -49,6 +67,78 @@ std::filesystem::path resolve_config_path(const std::string& path) {
   if (p.is_absolute()) return p;
   return std::filesystem::path(LINEUP_SOURCE_CONFIG_DIR) / p;
 }
+
+namespace render = lineup::sim::render;
+
+// The stereo renderer on its own thread: one job at a time; `done` runs on the render thread
+// when the frame (or an error) is ready.
+class RenderWorker {
+ public:
+  struct Job {
+    std::int64_t time_ns = 0;
+    std::uint64_t seq = 0;
+    std::vector<lineup::sim::Person> people;
+    lineup::sim::Pose2 robot_pose;
+    render::HeadState head;
+  };
+  RenderWorker(const render::StereoCameraConfig& config, const render::StaticScene& scene, std::function<void()> done)
+      : renderer_(config), scene_(scene), done_(std::move(done)), thread_([this] { run(); }) {}
+  ~RenderWorker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  RenderWorker(const RenderWorker&) = delete;
+  RenderWorker& operator=(const RenderWorker&) = delete;
+
+  void submit(Job job) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_ = std::move(job);
+    }
+    cv_.notify_all();
+  }
+  // Only between done() and the next submit(): the render thread does not touch these then.
+  const render::StereoFrame& frame() const { return frame_; }
+  const Job& finished() const { return finished_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  void run() {
+    for (;;) {
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [this] { return stop_ || job_.has_value(); });
+        if (stop_) return;
+        job = std::move(*job_);
+        job_.reset();
+      }
+      try {
+        renderer_.render(scene_, job.people, job.robot_pose, job.head, job.seq, frame_);
+        error_.clear();
+      } catch (const std::exception& e) {
+        error_ = e.what();
+      }
+      finished_ = std::move(job);
+      done_();
+    }
+  }
+  render::StereoRenderer renderer_;
+  const render::StaticScene& scene_;
+  std::function<void()> done_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::optional<Job> job_;
+  bool stop_ = false;
+  render::StereoFrame frame_;
+  Job finished_;
+  std::string error_;
+  std::thread thread_;  // last: starts when everything above exists
+};
 
 class Simulator final : public lineup::Component {
  public:
@@ -66,6 +156,17 @@ class Simulator final : public lineup::Component {
     cmd_timeout_ = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(params.get_in_range<double>(
         "cmd_timeout_s", 1.0, 0.05, 60.0, "device watchdog: zero velocity when no command for this long, s")));
     battery_v_ = params.get_in_range<double>("battery_v", 24.0, 0.0, 100.0, "reported battery voltage, V");
+    const double camera_hz = params.get_in_range<double>("camera_rate_hz", 5.0, 0.0, 100.0,
+                                                         "stereo pair rate, simulated time; 0 = no images");
+    render::StereoCameraConfig cam;
+    cam.width_px = params.get_in_range<int>("camera_width_px", 640, 16, 640, "stereo image width, px");
+    cam.height_px = params.get_in_range<int>("camera_height_px", 480, 16, 480, "stereo image height, px");
+    cam.focal_px = params.get_in_range<double>("camera_focal_px", 500.0, 10.0, 5000.0, "focal length fx = fy, px");
+    cam.baseline_m = params.get_in_range<double>("camera_baseline_m", 0.12, 0.01, 1.0, "stereo baseline, m");
+    cam.noise_sigma = params.get_in_range<double>("camera_noise_sigma", 2.0, 0.0, 50.0, "image noise, grey levels");
+    cam.mount.tilt_axis_z_m =
+        params.get_in_range<double>("camera_tilt_axis_z_m", 1.20, 0.1, 3.0, "head tilt axis above the floor, m");
+    cam.threads = params.get_in_range<int>("camera_threads", 1, 1, 16, "render threads");
 
     const auto path = resolve_config_path(scenario);
     try {
@@ -81,6 +182,32 @@ class Simulator final : public lineup::Component {
     laser_every_ = every(laser_hz);
     truth_every_ = every(truth_hz);
     cup_every_ = every(5.0);
+    camera_every_ = camera_hz > 0.0 ? every(camera_hz) : 0;
+    if (camera_every_ > 0) {
+      try {
+        cam.validate();
+        std::vector<render::Box> boxes;
+        const auto& pl = world_->places();
+        if (pl.counter.size_x_m > 0.0 && pl.counter.size_y_m > 0.0) {
+          render::Box counter;
+          counter.pose = pl.counter.centre;
+          counter.length_m = pl.counter.size_x_m;
+          counter.depth_m = pl.counter.size_y_m;
+          counter.height_m = pl.counter_height_m;
+          counter.texture_seed = 11;
+          boxes.push_back(counter);
+        }
+        scene_ = std::make_unique<render::StaticScene>(world_->map(), std::move(boxes));
+        camera_config_ = cam;
+      } catch (const std::exception& e) {
+        params.fail("camera_rate_hz", std::string("cameras cannot be set up: ") + e.what());
+      }
+      camera_pub_ = ctx.publisher(topics::kSimCameraStereo);
+      head_sub_ = ctx.subscribe(topics::kSimHeadState, [this](const msg::PanTiltState& h) {
+        head_.pan_rad = h.pan_rad();
+        head_.tilt_rad = h.tilt_rad();
+      });
+    }
 
     clock_pub_ = ctx.publisher(topics::kClock);
     truth_pub_ = ctx.publisher(topics::kSimGroundTruth);
@@ -107,6 +234,15 @@ class Simulator final : public lineup::Component {
 
   void on_activate() override {
     running_ = true;
+    if (camera_every_ > 0 && !render_) {
+      const std::uint64_t generation = ++render_generation_;  // a worker of an earlier activation is ignored
+      render_ = std::make_unique<RenderWorker>(camera_config_, *scene_, [this, generation] {
+        ctx_->post([this, generation] {
+          if (generation == render_generation_) on_rendered();
+        });
+      });
+      submit_render();  // the pair at the current time (time 0 on the first activation)
+    }
     if (rtf_ > 0.0) {
       wall_start_ = std::chrono::steady_clock::now();
       sim_start_ns_ = world_->time_ns();
@@ -120,10 +256,16 @@ class Simulator final : public lineup::Component {
   void on_deactivate() override {
     running_ = false;
     timer_.reset();
+    render_.reset();  // joins the render thread; a frame in flight is dropped
+    render_busy_ = false;
+    waiting_for_render_ = false;
   }
   void on_cleanup() override {
     cmd_sub_.reset();
     heard_sub_.reset();
+    head_sub_.reset();
+    render_.reset();
+    scene_.reset();
     world_.reset();
   }
 
@@ -135,7 +277,15 @@ class Simulator final : public lineup::Component {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
     const auto target_ns = sim_start_ns_ + static_cast<std::int64_t>(wall_s * rtf_ * 1e9);
     int steps = 0;
-    while (world_->time_ns() + world_->step_ns() <= target_ns && steps < 10 && one_step()) ++steps;
+    while (world_->time_ns() + world_->step_ns() <= target_ns && steps < 10) {
+      if (blocked_by_render()) {  // the camera is slower than the clock: simulated time waits
+        wall_start_ = std::chrono::steady_clock::now();
+        sim_start_ns_ = world_->time_ns();
+        return;
+      }
+      if (!one_step()) break;
+      ++steps;
+    }
     if (steps == 10) {  // behind: restart the reference instead of catching up in a burst
       wall_start_ = std::chrono::steady_clock::now();
       sim_start_ns_ = world_->time_ns();
@@ -146,8 +296,79 @@ class Simulator final : public lineup::Component {
     if (!running_) return;
     const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
     bool more = true;
-    while (more && std::chrono::steady_clock::now() < until) more = one_step();
+    while (more && std::chrono::steady_clock::now() < until) {
+      if (blocked_by_render()) {
+        waiting_for_render_ = true;  // on_rendered() resumes
+        return;
+      }
+      more = one_step();
+    }
     if (more) ctx_->post([this] { fast_batch(); });
+  }
+  // The next step would reach a camera tick while the previous pair is still rendering.
+  bool blocked_by_render() const { return render_busy_ && camera_every_ > 0 && (tick_ + 1) % camera_every_ == 0; }
+  void submit_render() {
+    if (!render_ || render_busy_ || camera_pub_.matched() == 0) return;
+    RenderWorker::Job job;
+    job.time_ns = world_->time_ns();
+    job.seq = tick_ / camera_every_;  // the frame's index: its noise seed, the same whoever listens
+    job.people = world_->people();
+    job.robot_pose = world_->robot_state().pose;
+    job.head = head_;
+    render_busy_ = true;
+    render_->submit(std::move(job));
+  }
+  // On the executor, after the render thread finished a job.
+  void on_rendered() {
+    if (!render_ || !render_busy_) return;
+    publish_frame();
+    render_busy_ = false;
+    if (waiting_for_render_ && running_) {
+      waiting_for_render_ = false;
+      ctx_->post([this] { fast_batch(); });
+    }
+  }
+  void publish_frame() {
+    const auto& job = render_->finished();
+    if (!render_->error().empty()) {
+      ctx_->log().error("stereo render at {:.2f} s failed: {}", static_cast<double>(job.time_ns) * 1e-9, render_->error());
+      return;
+    }
+    const auto& f = render_->frame();
+    auto loan = camera_pub_.loan();
+    if (!loan) {
+      if (camera_no_loan_++ == 0) ctx_->log().warn("sim/camera/stereo: no loan (pool exhausted), frame dropped");
+      return;
+    }
+    msg::StereoFrame& m = *loan;
+    lineup::stamp(m.header(), Nanos(job.time_ns), camera_seq_++, "stereo_left");
+    fill_calibration(m.left_calibration(), f, false);
+    fill_calibration(m.right_calibration(), f, true);
+    const auto w = static_cast<std::uint32_t>(f.left.width), h = static_cast<std::uint32_t>(f.left.height);
+    m.left_width(w);
+    m.left_height(h);
+    m.left_step(w);
+    m.right_width(w);
+    m.right_height(h);
+    m.right_step(w);
+    m.exposure_s(0.0f);  // instantaneous
+    m.gain_db(0.0f);
+    std::memcpy(m.left().data(), f.left.data.data(), f.left.data.size());
+    std::memcpy(m.right().data(), f.right.data.data(), f.right.data.size());
+    loan.publish();
+  }
+  static void fill_calibration(msg::CameraCalibration& c, const render::StereoFrame& f, bool right) {
+    const auto& k = f.intrinsics;
+    c.K() = {k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0};
+    c.D().fill(0.0);
+    c.R() = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+    c.P() = {k.fx_px, 0.0, k.cx_px, right ? -k.fx_px * f.baseline_m : 0.0, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 0.0, 1.0, 0.0};
+    c.baseline_m(f.baseline_m);
+    c.width(static_cast<std::uint32_t>(k.width_px));
+    c.height(static_cast<std::uint32_t>(k.height_px));
+    c.distortion_model(msg::CALIBRATION_DISTORTION_NONE);
+    c.valid(1);
+    c.reserved().fill(0);
   }
   bool one_step() {
     if (world_->time_up()) {
@@ -162,6 +383,7 @@ class Simulator final : public lineup::Component {
     world_->step();
     ++tick_;
     publish_all(false);
+    if (camera_every_ > 0 && tick_ % camera_every_ == 0) submit_render();  // only when someone listens
     return true;
   }
 
@@ -344,6 +566,17 @@ class Simulator final : public lineup::Component {
   lineup::Subscription cmd_sub_;
   lineup::Subscription heard_sub_;
   lineup::Timer timer_;
+  // Cameras
+  std::uint64_t camera_every_ = 0;  // steps per frame; 0 = off
+  std::uint64_t camera_seq_ = 0, camera_no_loan_ = 0, render_generation_ = 0;
+  render::StereoCameraConfig camera_config_;
+  std::unique_ptr<render::StaticScene> scene_;
+  render::HeadState head_;
+  bool render_busy_ = false;
+  bool waiting_for_render_ = false;
+  lineup::Publisher<msg::StereoFrame> camera_pub_;
+  lineup::Subscription head_sub_;
+  std::unique_ptr<RenderWorker> render_;  // last: its thread posts into the members above
 };
 
 }  // namespace sim_component

@@ -32,3 +32,7 @@ components:
     library: cup_camera
     parameters:
       backend: sim
+  - name: stereo                           # camera/stereo, rendered by the simulator (camera_rate_hz, 5 Hz)
+    library: stereo_camera
+    parameters:
+      backend: sim

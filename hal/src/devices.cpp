@@ -19,6 +19,7 @@ Bumpers::~Bumpers() = default;
 PanTilt::~PanTilt() = default;
 Speech::~Speech() = default;
 Camera::~Camera() = default;
+StereoCamera::~StereoCamera() = default;
 CupDetector::~CupDetector() = default;
 
 RangeRingGeometry RangeRingGeometry::xavier() {

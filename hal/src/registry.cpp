@@ -13,6 +13,7 @@ template <> const char* interface_name<Bumpers>() { return "Bumpers"; }
 template <> const char* interface_name<PanTilt>() { return "PanTilt"; }
 template <> const char* interface_name<Speech>() { return "Speech"; }
 template <> const char* interface_name<Camera>() { return "Camera"; }
+template <> const char* interface_name<StereoCamera>() { return "StereoCamera"; }
 template <> const char* interface_name<CupDetector>() { return "CupDetector"; }
 
 template <class I>
@@ -72,6 +73,7 @@ template class Registry<Bumpers>;
 template class Registry<PanTilt>;
 template class Registry<Speech>;
 template class Registry<Camera>;
+template class Registry<StereoCamera>;
 template class Registry<CupDetector>;
 
 }  // namespace lineup::hal

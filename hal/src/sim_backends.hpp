@@ -15,8 +15,8 @@ void register_backends(Registry<Bumpers>& r);
 void register_backends(Registry<PanTilt>& r);
 void register_backends(Registry<Speech>& r);
 void register_backends(Registry<CupDetector>& r);
-// TODO(issue 3, renderer): a `sim` Camera backend reading images from the stereo renderer
-// (hal/sim/render). Until then no Camera backend exists and no fake images are made.
+void register_backends(Registry<StereoCamera>& r);  // sim_camera.cpp
+// No mono Camera backend yet (the cup-holder camera image is a later step).
 inline void register_backends(Registry<Camera>&) {}
 
 }  // namespace lineup::hal::sim

@@ -12,3 +12,4 @@ lineup_test_env(bench_transport_smoke 65)
 set_tests_properties(bench_transport_smoke PROPERTIES TIMEOUT 90)
 
 add_subdirectory(sim_render)
+add_subdirectory(sim)

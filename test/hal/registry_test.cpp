@@ -44,7 +44,7 @@ class FakePanTilt final : public lineup::hal::PanTilt {
 
 }  // namespace
 
-TEST_CASE("the sim family is built in for every device but the camera") {
+TEST_CASE("the sim family is built in for every device but the mono camera") {
   CHECK(lineup::hal::Registry<lineup::hal::MobileBase>::instance().names() == std::vector<std::string>{"sim"});
   CHECK(lineup::hal::Registry<lineup::hal::RangeRing>::instance().contains("sim"));
   CHECK(lineup::hal::Registry<lineup::hal::LaserStripe>::instance().contains("sim"));
@@ -52,6 +52,8 @@ TEST_CASE("the sim family is built in for every device but the camera") {
   CHECK(lineup::hal::Registry<lineup::hal::PanTilt>::instance().contains("sim"));
   CHECK(lineup::hal::Registry<lineup::hal::Speech>::instance().contains("sim"));
   CHECK(lineup::hal::Registry<lineup::hal::CupDetector>::instance().contains("sim"));
+  // The stereo pair: only the simulator's frames so far (no real-camera backend is named).
+  CHECK(lineup::hal::Registry<lineup::hal::StereoCamera>::instance().names() == std::vector<std::string>{"sim"});
   CHECK(lineup::hal::Registry<lineup::hal::Camera>::instance().names().empty());
 }
 

@@ -51,7 +51,9 @@ in_use() { ls -l /proc/[0-9]*/fd 2>/dev/null | grep -q "/dev/shm/$1\$" || grep -
 ls /dev/shm > "$work/shm_after"
 leftover=""
 for f in $(comm -13 "$work/shm_before" "$work/shm_after"); do
-  in_use "$f" || leftover="$leftover $f"
+  case "$f" in  # what these processes create: Fast DDS segments, ports, locks; our pool directory
+    fastrtps_*|sem.fastrtps_*|"$(basename "${LINEUP_SHM_DIR:-none}")") in_use "$f" || leftover="$leftover $f" ;;
+  esac
 done
 [ -z "$leftover" ] || fail "shared-memory files left behind:$leftover"
 rm -rf "$work"

@@ -4,6 +4,7 @@
 // Each component's header lists which of these it uses, with rates and units.
 
 #include <lineup/msg/base.hpp>
+#include <lineup/msg/camera.hpp>
 #include <lineup/msg/common.hpp>
 #include <lineup/msg/cup.hpp>
 #include <lineup/msg/head.hpp>
@@ -38,6 +39,10 @@ inline constexpr Topic<msg::PanTiltState> kHeadState{"head/state", QosPreset::kS
 inline constexpr Topic<msg::SpeechRequest> kSpeechRequest{"speech/request", QosPreset::kEvent};
 inline constexpr Topic<msg::SpeechStatus> kSpeechStatus{"speech/status", QosPreset::kEvent};
 
+// Stereo camera (components/stereo_camera, docs/components/stereo_camera.md): the rectified
+// pair with calibration, the people detector's input. Plain: published with Publisher::loan().
+inline constexpr Topic<msg::StereoFrame> kCameraStereo{"camera/stereo", QosPreset::kSensor};
+
 // Cup holder (components/cup_camera)
 inline constexpr Topic<msg::CupState> kCupState{"cup/state", QosPreset::kState};
 
@@ -52,6 +57,8 @@ inline constexpr Topic<msg::BumpPanels> kSimBaseBumpers{"sim/base/bumpers", QosP
 inline constexpr Topic<msg::PanTiltState> kSimHeadState{"sim/head/state", QosPreset::kState};
 inline constexpr Topic<msg::SpeechRequest> kSimSpeechHeard{"sim/speech/heard", QosPreset::kEvent};
 inline constexpr Topic<msg::CupState> kSimCupState{"sim/cup/state", QosPreset::kState};
+// The rendered stereo pair (both images, one stamp = the simulated time they show).
+inline constexpr Topic<msg::StereoFrame> kSimCameraStereo{"sim/camera/stereo", QosPreset::kSensor};
 // Ground truth: for evaluation and tools ONLY. No behaviour component may subscribe to it.
 inline constexpr Topic<msg::GroundTruth> kSimGroundTruth{"sim/ground_truth", QosPreset::kSensor};
 

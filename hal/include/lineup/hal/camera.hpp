@@ -1,7 +1,8 @@
 #pragma once
-// hal::Camera: a monochrome camera (each of the stereo pair, and the cup-holder camera).
-// No backend yet: the simulated cameras wait for the stereo renderer (hal/sim/render), real ones
-// for their own issue.
+// hal::Camera: a monochrome camera (the cup-holder camera). No backend yet.
+// hal::StereoCamera: the rectified stereo pair on the pan-tilt head, delivered as pairs of mono8
+// images with one capture stamp and the pair's pinhole calibration. Backends: `sim` (the
+// simulator's sim/camera/stereo); real cameras come in their own issue.
 
 #include <cstdint>
 #include <functional>
@@ -36,6 +37,42 @@ class LINEUP_HAL_EXPORT Camera {
   virtual void apply(const CameraSettings& settings) = 0;
   virtual std::optional<MonoFrame> latest() const = 0;
   virtual void on_frame(std::function<void(const MonoFrame&)> listener) = 0;
+};
+
+// Pinhole calibration of a rectified pair: both cameras share the intrinsics, the right optical
+// centre lies baseline_m along the left camera's +x.
+struct StereoCalibration {
+  std::uint32_t width = 0;  // pixels
+  std::uint32_t height = 0;
+  double fx_px = 0.0;
+  double fy_px = 0.0;
+  double cx_px = 0.0;
+  double cy_px = 0.0;
+  double baseline_m = 0.0;
+  bool valid = false;
+};
+
+// One pair, borrowed: the pointers are valid only during the listener call.
+struct StereoPairView {
+  Nanos capture_stamp{0};  // both images, on the component's clock (simulated time in simulation)
+  std::uint64_t seq = 0;   // the device's frame counter
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  std::uint32_t step = 0;  // bytes per row, both images
+  const std::uint8_t* left = nullptr;
+  const std::uint8_t* right = nullptr;
+  CameraSettings settings;
+  StereoCalibration calibration;
+};
+
+class LINEUP_HAL_EXPORT StereoCamera {
+ public:
+  virtual ~StereoCamera();
+  // The last calibration received (valid = false before the first pair).
+  virtual StereoCalibration calibration() const = 0;
+  // Called on the component's executor for every pair.
+  virtual void on_pair(std::function<void(const StereoPairView&)> listener) = 0;
+  virtual std::uint64_t pairs_received() const = 0;
 };
 
 }  // namespace lineup::hal

@@ -74,6 +74,7 @@ extern template class Registry<Bumpers>;
 extern template class Registry<PanTilt>;
 extern template class Registry<Speech>;
 extern template class Registry<Camera>;
+extern template class Registry<StereoCamera>;
 extern template class Registry<CupDetector>;
 
 }  // namespace lineup::hal

@@ -1,0 +1,95 @@
+// `sim` backend of the stereo pair: the simulator's rendered frames.
+//
+// | topic             | dir | type             | QoS    | notes                                   |
+// |-------------------|-----|------------------|--------|-----------------------------------------|
+// | sim/camera/stereo | in  | msg::StereoFrame | sensor | both images, stamp = simulated capture  |
+//
+// The simulator renders both cameras of one instant into one sample, so pairing is by
+// construction; the backend checks that the two images and the calibration agree and that the
+// geometry fits the buffers, and drops (counts) samples that do not.
+#include <spdlog/spdlog.h>
+#include <lineup/topics.hpp>
+
+#include "sim_backends.hpp"
+
+namespace lineup::hal::sim {
+
+namespace {
+
+bool valid_geometry(std::uint32_t w, std::uint32_t h, std::uint32_t step, std::size_t capacity) {
+  return w > 0 && h > 0 && step >= w && static_cast<std::size_t>(step) * h <= capacity;
+}
+
+class SimStereoCamera final : public StereoCamera {
+ public:
+  explicit SimStereoCamera(Context& ctx) : ctx_(ctx) {
+    sub_ =
+        ctx.subscribe(topics::kSimCameraStereo, [this](const msg::StereoFrame& f) { receive(f); });
+  }
+  StereoCalibration calibration() const override { return calibration_; }
+  void on_pair(std::function<void(const StereoPairView&)> listener) override {
+    listener_ = std::move(listener);
+  }
+  std::uint64_t pairs_received() const override { return received_; }
+
+ private:
+  void receive(const msg::StereoFrame& f) {
+    const auto& lc = f.left_calibration();
+    const auto& rc = f.right_calibration();
+    const bool same = f.left_width() == f.right_width() && f.left_height() == f.right_height() &&
+                      f.left_step() == f.right_step();
+    const bool fits =
+        valid_geometry(f.left_width(), f.left_height(), f.left_step(), f.left().size());
+    const bool calibrated = lc.valid() == 1 && rc.valid() == 1 && lc.width() == f.left_width() &&
+                            lc.height() == f.left_height() && lc.baseline_m() > 0.0 &&
+                            lc.K()[0] > 0.0;
+    if (!same || !fits || !calibrated) {
+      if (rejected_++ == 0) {
+        ctx_.log().warn(
+            "sim stereo camera: frame {} rejected ({}), further rejections counted silently",
+            f.header().seq(),
+            !same   ? "left and right differ"
+            : !fits ? "bad geometry"
+                    : "no calibration");
+      }
+      return;
+    }
+    ++received_;
+    calibration_.width = lc.width();
+    calibration_.height = lc.height();
+    calibration_.fx_px = lc.K()[0];
+    calibration_.fy_px = lc.K()[4];
+    calibration_.cx_px = lc.K()[2];
+    calibration_.cy_px = lc.K()[5];
+    calibration_.baseline_m = lc.baseline_m();
+    calibration_.valid = true;
+    if (!listener_) return;
+    StereoPairView v;
+    v.capture_stamp = Nanos(static_cast<std::int64_t>(f.header().stamp_ns()));
+    v.seq = f.header().seq();
+    v.width = f.left_width();
+    v.height = f.left_height();
+    v.step = f.left_step();
+    v.left = f.left().data();
+    v.right = f.right().data();
+    v.settings.exposure_s = f.exposure_s();
+    v.settings.gain_db = f.gain_db();
+    v.calibration = calibration_;
+    listener_(v);
+  }
+
+  Context& ctx_;
+  StereoCalibration calibration_;
+  std::uint64_t received_ = 0;
+  std::uint64_t rejected_ = 0;
+  Subscription sub_;
+  std::function<void(const StereoPairView&)> listener_;
+};
+
+}  // namespace
+
+void register_backends(Registry<StereoCamera>& r) {
+  r.add("sim", [](Context& ctx) { return std::make_unique<SimStereoCamera>(ctx); });
+}
+
+}  // namespace lineup::hal::sim
