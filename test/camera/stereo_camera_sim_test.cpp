@@ -22,6 +22,7 @@
 #include <opencv2/core.hpp>
 
 #include "support/eventually.hpp"
+#include "support/observer.hpp"
 
 using lineup::test::eventually;
 using namespace std::chrono_literals;
@@ -31,25 +32,8 @@ namespace {
 constexpr int kDomain = 121;
 constexpr std::uint64_t kCameraPeriodNs = 200'000'000;  // camera_rate_hz: 5
 
-struct Observer {
-  lineup::WallClock clock;
-  lineup::Participant participant{[] {
-    lineup::ParticipantOptions o;
-    o.domain_id = kDomain;
-    o.name = "observer";
-    return o;
-  }()};
-  lineup::Executor executor{"observer", clock};
-  lineup::Context context{[this] {
-    lineup::ContextOptions o;
-    o.name = "observer";
-    o.participant = &participant;
-    o.executor = &executor;
-    o.clock = &clock;
-    return o;
-  }()};
-  Observer() { executor.set_dispatching(true); }
-  ~Observer() { executor.stop(); }
+struct Observer : lineup::test::Observer {
+  Observer() : lineup::test::Observer(kDomain) {}
 };
 
 // What the test keeps of a frame (copied out of the borrowed sample).

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "support/eventually.hpp"
+#include "support/observer.hpp"
 
 using lineup::test::eventually;
 using namespace std::chrono_literals;
@@ -22,25 +23,8 @@ namespace {
 
 constexpr int kDomain = 101;
 
-struct Observer {
-  lineup::WallClock clock;
-  lineup::Participant participant{[] {
-    lineup::ParticipantOptions o;
-    o.domain_id = kDomain;
-    o.name = "observer";
-    return o;
-  }()};
-  lineup::Executor executor{"observer", clock};
-  lineup::Context context{[this] {
-    lineup::ContextOptions o;
-    o.name = "observer";
-    o.participant = &participant;
-    o.executor = &executor;
-    o.clock = &clock;
-    return o;
-  }()};
-  Observer() { executor.set_dispatching(true); }
-  ~Observer() { executor.stop(); }
+struct Observer : lineup::test::Observer {
+  Observer() : lineup::test::Observer(kDomain) {}
 };
 
 struct OdomSample {

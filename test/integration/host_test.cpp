@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include "support/eventually.hpp"
+#include "support/observer.hpp"
 
 using lineup::test::eventually;
 using namespace std::chrono_literals;
@@ -21,25 +22,8 @@ constexpr int kDomain = 62;
 constexpr lineup::Topic<lineup::msg::SpeechRequest> kChatter{"demo/chatter", lineup::QosPreset::kEvent};
 
 // A participant of the test's own that watches the host from outside.
-struct Observer {
-  lineup::WallClock clock;
-  lineup::Participant participant{[] {
-    lineup::ParticipantOptions o;
-    o.domain_id = kDomain;
-    o.name = "observer";
-    return o;
-  }()};
-  lineup::Executor executor{"observer", clock};
-  lineup::Context context{[this] {
-    lineup::ContextOptions o;
-    o.name = "observer";
-    o.participant = &participant;
-    o.executor = &executor;
-    o.clock = &clock;
-    return o;
-  }()};
-  Observer() { executor.set_dispatching(true); }
-  ~Observer() { executor.stop(); }
+struct Observer : lineup::test::Observer {
+  Observer() : lineup::test::Observer(kDomain) {}
 };
 
 lineup::HostConfig config(const std::string& components) {
@@ -130,7 +114,7 @@ TEST_CASE("a simulated-clock host runs component timers on the clock topic") {
   lineup::Host host(c);
   host.start();
   // Time stands still: the talker (10 Hz on the simulated clock) says nothing.
-  obs.executor.run_sync([] {}, 1s);
+  obs.executor().run_sync([] {}, 1s);
   CHECK(heard == 0);
   lineup::msg::Clock t;
   std::uint64_t now_ns = 0;
