@@ -53,6 +53,7 @@
 #include <spdlog/spdlog.h>
 
 #include "lineup/sim/render/stereo_renderer.hpp"
+#include "lineup/sim/render/world_scene.hpp"
 #include "lineup/sim/scenario.hpp"
 #include "lineup/sim/world.hpp"
 
@@ -186,18 +187,7 @@ class Simulator final : public lineup::Component {
     if (camera_every_ > 0) {
       try {
         cam.validate();
-        std::vector<render::Box> boxes;
-        const auto& pl = world_->places();
-        if (pl.counter.size_x_m > 0.0 && pl.counter.size_y_m > 0.0) {
-          render::Box counter;
-          counter.pose = pl.counter.centre;
-          counter.length_m = pl.counter.size_x_m;
-          counter.depth_m = pl.counter.size_y_m;
-          counter.height_m = pl.counter_height_m;
-          counter.texture_seed = 11;
-          boxes.push_back(counter);
-        }
-        scene_ = std::make_unique<render::StaticScene>(world_->map(), std::move(boxes));
+        scene_ = std::make_unique<render::StaticScene>(render::scene_of(*world_));
         camera_config_ = cam;
       } catch (const std::exception& e) {
         params.fail("camera_rate_hz", std::string("cameras cannot be set up: ") + e.what());

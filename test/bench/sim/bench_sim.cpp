@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "lineup/sim/render/stereo_renderer.hpp"
+#include "lineup/sim/render/world_scene.hpp"
 #include "lineup/sim/scenario.hpp"
 #include "lineup/sim/world.hpp"
 
@@ -92,21 +93,8 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// The scene the simulator component renders: the map's walls and the counter from the places.
-lr::StaticScene scene_of(const lineup::sim::World& world) {
-  std::vector<lr::Box> boxes;
-  const auto& pl = world.places();
-  if (pl.counter.size_x_m > 0.0 && pl.counter.size_y_m > 0.0) {
-    lr::Box counter;
-    counter.pose = pl.counter.centre;
-    counter.length_m = pl.counter.size_x_m;
-    counter.depth_m = pl.counter.size_y_m;
-    counter.height_m = pl.counter_height_m;
-    counter.texture_seed = 11;
-    boxes.push_back(counter);
-  }
-  return lr::StaticScene(world.map(), std::move(boxes));
-}
+// The scene the simulator component renders (the same function it calls).
+using lr::scene_of;
 
 struct RtfResult {
   double sim_s = 0.0;
