@@ -227,13 +227,13 @@ const std::set<std::string> k_plain_types = {
     "lineup::msg::PanTiltCommand",  "lineup::msg::PanTiltState",    "lineup::msg::PersonDetection",
     "lineup::msg::Point3",          "lineup::msg::Pose2D",          "lineup::msg::PoseEstimate",
     "lineup::msg::SonarRing",       "lineup::msg::StereoFrame",     "lineup::msg::Twist2D",
-    "lineup::msg::VelocityCommand"};
+    "lineup::msg::VelocityCommand", "lineup::msg::DriveSelect",     "lineup::msg::LineTask"};
 
 const std::set<std::string> k_non_plain_types = {
     "lineup::msg::ComponentStatus", "lineup::msg::ErrandOrder", "lineup::msg::ErrandStatus",
     "lineup::msg::GroundTruth",     "lineup::msg::Heartbeat",   "lineup::msg::LineEstimate",
     "lineup::msg::NavStatus",       "lineup::msg::People",      "lineup::msg::SpeechRequest",
-    "lineup::msg::SpeechStatus"};
+    "lineup::msg::SpeechStatus",    "lineup::msg::LineStatus"};
 
 // Building blocks nested in messages; every other type is a message with a header.
 const std::set<std::string> k_headerless_types = {

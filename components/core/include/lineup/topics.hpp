@@ -7,7 +7,11 @@
 #include <lineup/msg/camera.hpp>
 #include <lineup/msg/common.hpp>
 #include <lineup/msg/cup.hpp>
+#include <lineup/msg/errand.hpp>
 #include <lineup/msg/head.hpp>
+#include <lineup/msg/line.hpp>
+#include <lineup/msg/nav.hpp>
+#include <lineup/msg/people.hpp>
 #include <lineup/msg/range.hpp>
 #include <lineup/msg/sim.hpp>
 #include <lineup/msg/speech.hpp>
@@ -43,8 +47,36 @@ inline constexpr Topic<msg::SpeechStatus> kSpeechStatus{"speech/status", QosPres
 // pair with calibration, the people detector's input. Plain: published with Publisher::loan().
 inline constexpr Topic<msg::StereoFrame> kCameraStereo{"camera/stereo", QosPreset::kSensor};
 
-// Cup holder (components/cup_camera)
+// Cup holder: the camera's images (components/cup_camera) and what cup_detector makes of them.
+inline constexpr Topic<msg::MonoImage> kCupImage{"cup/image", QosPreset::kSensor};
 inline constexpr Topic<msg::CupState> kCupState{"cup/state", QosPreset::kState};
+
+// People detection (components/people_detector): everyone in view, in the robot frame ("base").
+inline constexpr Topic<msg::People> kPeople{"people/detections", QosPreset::kSensor};
+
+// Drive arbitration (components/drive_mux): only the selected source's commands reach
+// base/cmd_vel; VELOCITY_SOURCE_SAFETY on any input always wins. The errand selects.
+inline constexpr Topic<msg::DriveSelect> kDriveSelect{"drive/select", QosPreset::kState};
+inline constexpr Topic<msg::VelocityCommand> kTeleopCmdVel{"teleop/cmd_vel", QosPreset::kCommand};
+inline constexpr Topic<msg::VelocityCommand> kSafetyCmdVel{"safety/cmd_vel", QosPreset::kCommand};
+
+// Localisation and navigation (components/localizer, components/navigator).
+inline constexpr Topic<msg::PoseEstimate> kNavPose{"nav/pose", QosPreset::kState};
+// An initial pose for the localiser (re-initialises the filter around it).
+inline constexpr Topic<msg::PoseEstimate> kNavInitialPose{"nav/initial_pose", QosPreset::kEvent};
+inline constexpr Topic<msg::NavGoal> kNavGoal{"nav/goal", QosPreset::kEvent};
+inline constexpr Topic<msg::NavStatus> kNavStatus{"nav/status", QosPreset::kState};
+inline constexpr Topic<msg::VelocityCommand> kNavCmdVel{"nav/cmd_vel", QosPreset::kCommand};
+
+// Standing in line (components/stand_in_line).
+inline constexpr Topic<msg::LineTask> kLineTask{"line/task", QosPreset::kEvent};
+inline constexpr Topic<msg::LineStatus> kLineStatus{"line/status", QosPreset::kState};
+inline constexpr Topic<msg::LineEstimate> kLineEstimate{"line/estimate", QosPreset::kState};
+inline constexpr Topic<msg::VelocityCommand> kLineCmdVel{"line/cmd_vel", QosPreset::kCommand};
+
+// The coffee errand (components/errand; `lineup order coffee`, `lineup errand status`).
+inline constexpr Topic<msg::ErrandOrder> kErrandOrder{"errand/order", QosPreset::kEvent};
+inline constexpr Topic<msg::ErrandStatus> kErrandStatus{"errand/status", QosPreset::kState};
 
 // The simulator's devices (components/simulator). Only the HAL's `sim` backends use these;
 // behaviour components use the driver topics above.
@@ -57,6 +89,8 @@ inline constexpr Topic<msg::BumpPanels> kSimBaseBumpers{"sim/base/bumpers", QosP
 inline constexpr Topic<msg::PanTiltState> kSimHeadState{"sim/head/state", QosPreset::kState};
 inline constexpr Topic<msg::SpeechRequest> kSimSpeechHeard{"sim/speech/heard", QosPreset::kEvent};
 inline constexpr Topic<msg::CupState> kSimCupState{"sim/cup/state", QosPreset::kState};
+// The rendered cup-holder camera image (the sim backend of the cup camera).
+inline constexpr Topic<msg::MonoImage> kSimCupImage{"sim/cup/image", QosPreset::kSensor};
 // The rendered stereo pair (both images, one stamp = the simulated time they show).
 inline constexpr Topic<msg::StereoFrame> kSimCameraStereo{"sim/camera/stereo", QosPreset::kSensor};
 // Ground truth: for evaluation and tools ONLY. No behaviour component may subscribe to it.
