@@ -17,4 +17,5 @@ target_link_libraries(lineup_hal PUBLIC lineup::core)
 lineup_set_warnings(lineup_hal)
 install(TARGETS lineup_hal LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
+add_subdirectory(map)
 add_subdirectory(sim)

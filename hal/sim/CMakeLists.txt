@@ -1,4 +1,4 @@
-# lineup_sim: the simulator's world as a plain C++ library (no DDS): map, places, people and lines,
+# lineup_sim: the simulator's world as a plain C++ library (no DDS): people and lines, over lineup_map's map and places,
 # the synchro-drive robot, range sensors, scenarios and traces. OpenCV is used only by the trace
 # PNG writer (src/trace_png.cpp), privately.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -6,9 +6,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(lineup_sim STATIC
   src/body.cpp
   src/demo_driver.cpp
-  src/geometry.cpp
   src/line_path.cpp
-  src/map.cpp
   src/map_generator.cpp
   src/personal_space.cpp
   src/robot.cpp
@@ -21,7 +19,7 @@ add_library(lineup_sim STATIC
 add_library(lineup::sim ALIAS lineup_sim)
 target_include_directories(lineup_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(lineup_sim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(lineup_sim PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(lineup_sim PUBLIC lineup::map PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
 lineup_set_warnings(lineup_sim)
 
 # Writes the standard floor plan (config/maps/xavier_floor.*): lineup_make_map <dir>

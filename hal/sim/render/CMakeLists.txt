@@ -17,13 +17,13 @@ set_target_properties(lineup_sim_render PROPERTIES EXPORT_NAME sim_render
                                                    OUTPUT_NAME lineup_sim_render)
 target_compile_features(lineup_sim_render PUBLIC cxx_std_20)
 # The shared simulator vocabulary (lineup/sim/types.hpp) is header-only: use it directly rather
-# than linking the world library.
+# than linking the world library; its planar types come from lineup_map.
 target_include_directories(lineup_sim_render PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/../include>)
 target_include_directories(lineup_sim_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)
-target_link_libraries(lineup_sim_render PUBLIC Threads::Threads
+target_link_libraries(lineup_sim_render PUBLIC Threads::Threads lineup::map
                                         PRIVATE opencv_core opencv_imgcodecs)
 if(COMMAND lineup_set_warnings)
   lineup_set_warnings(lineup_sim_render)

@@ -5,12 +5,12 @@
 #include <stdexcept>
 
 #include "lineup/sim/world.hpp"
-#include "yaml_reader.hpp"
+#include <lineup/map/yaml_reader.hpp>
 
 namespace lineup::sim {
 
 namespace fs = std::filesystem;
-using detail::YamlReader;
+using map::detail::YamlReader;
 
 namespace {
 

@@ -7,18 +7,15 @@
 #include <string>
 #include <vector>
 
+#include <lineup/geom/types.hpp>
+#include <lineup/map/occupancy_map.hpp>
+
 namespace lineup::sim {
 
-struct Vec2 {
-  double x_m = 0.0;
-  double y_m = 0.0;
-};
-
-struct Pose2 {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double theta_rad = 0.0;  // heading, counter-clockwise from +x
-};
+// The planar vocabulary and the floor plan live in lineup_map (hal/map), shared with navigation.
+using geom::Pose2;
+using geom::Vec2;
+using map::OccupancyMap;
 
 // The shape of a standing person, as the stereo camera sees it. The body is modelled as parts
 // (legs, torso, arms, neck, head, optional hat) placed relative to the person's pose: the pose
@@ -53,20 +50,6 @@ struct Person {
   BodyShape body;
   Role role = Role::kInLine;
   int line_index = -1;  // 0 = being served / at the point of service; -1 when not in line
-};
-
-// Occupancy grid in the ROS map_server convention (YAML + PGM): cell (0, 0) is the lower-left
-// corner at `origin`; row r = 0 is the bottom row of the map.
-struct OccupancyMap {
-  std::string name;
-  double resolution_m = 0.05;  // cell edge
-  Pose2 origin;                // world pose of the lower-left corner of cell (0, 0) (theta 0 only)
-  int width = 0;               // cells
-  int height = 0;              // cells
-  std::vector<std::uint8_t> occupancy;  // row-major from the bottom row; 0 free, 100 occupied, 255 unknown
-
-  bool inside(int col, int row) const { return col >= 0 && row >= 0 && col < width && row < height; }
-  std::uint8_t at(int col, int row) const { return occupancy[static_cast<std::size_t>(row) * width + col]; }
 };
 
 }  // namespace lineup::sim

@@ -1,4 +1,4 @@
-#include "lineup/sim/map.hpp"
+#include "lineup/map/occupancy_map.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,12 +8,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "yaml_reader.hpp"
+#include "lineup/map/yaml_reader.hpp"
 
-namespace lineup::sim {
+namespace lineup::map {
 
 namespace fs = std::filesystem;
 using detail::YamlReader;
+using geom::unit;
 
 namespace {
 
@@ -335,4 +336,4 @@ void save_places(const Places& places, const fs::path& yaml_path) {
   if (!out) throw std::runtime_error(yaml_path.string() + ": write failed");
 }
 
-}  // namespace lineup::sim
+}  // namespace lineup::map

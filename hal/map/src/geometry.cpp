@@ -1,9 +1,9 @@
-#include "lineup/sim/geometry.hpp"
+#include "lineup/geom/geometry.hpp"
 
 #include <algorithm>
 #include <numbers>
 
-namespace lineup::sim {
+namespace lineup::geom {
 
 double wrap_angle(double a_rad) {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -179,4 +179,4 @@ bool overlaps(const Circle& a, const Circle& b, Vec2* contact) {
   return true;
 }
 
-}  // namespace lineup::sim
+}  // namespace lineup::geom

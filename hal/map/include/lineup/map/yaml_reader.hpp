@@ -1,6 +1,6 @@
 #pragma once
-// Strict YAML reading for the simulator's files: every error names the file and the entry.
-// Internal to lineup_sim (not installed).
+// Strict YAML reading for the map, places and scenario files: every error names the file and
+// the entry. Used by lineup_map and lineup_sim (not installed).
 
 #include <yaml-cpp/yaml.h>
 
@@ -13,7 +13,7 @@
 #include <string>
 #include <utility>
 
-namespace lineup::sim::detail {
+namespace lineup::map::detail {
 
 class YamlReader {
  public:
@@ -178,4 +178,4 @@ class YamlReader {
   std::string file_;
 };
 
-}  // namespace lineup::sim::detail
+}  // namespace lineup::map::detail
