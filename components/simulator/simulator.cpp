@@ -512,6 +512,10 @@ class Simulator final : public lineup::Component {
       g.line_index(static_cast<std::uint32_t>(std::max(p.line_index, 0)));
       m.people().push_back(g);
     }
+    m.robot_line_index(world_->robot_line_index());
+    m.robot_bump_bits(world_->bump_bits());
+    m.robot_served(world_->robot_served() ? 1 : 0);
+    m.cup_in_holder(world_->cup_in_holder() ? 1 : 0);
     truth_pub_.publish(m);
   }
   void publish_cup(Nanos now, bool cup) {

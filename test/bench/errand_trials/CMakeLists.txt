@@ -1,0 +1,10 @@
+# The errand trial suite (issue 6): seeded trials of the whole coffee errand in simulation, each
+# a lineup_host process, judged against ground truth. Run by hand for the numbers:
+#   build/test/bench/errand_trials/lineup_bench_errand_trials --trials 200 --modes both --jobs 2
+add_executable(lineup_bench_errand_trials errand_trials.cpp)
+target_include_directories(lineup_bench_errand_trials PRIVATE ${PROJECT_SOURCE_DIR}/test)
+target_link_libraries(lineup_bench_errand_trials PRIVATE lineup::core lineup::map CLI11::CLI11 yaml-cpp)
+target_compile_definitions(lineup_bench_errand_trials PRIVATE
+  LINEUP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LINEUP_HOST_EXE="$<TARGET_FILE:lineup_host>")
+add_dependencies(lineup_bench_errand_trials lineup_host)
+lineup_set_warnings(lineup_bench_errand_trials)

@@ -1,0 +1,423 @@
+// lineup_bench_errand_trials: the coffee errand, many times, judged against ground truth (issue 6).
+//
+// Each trial is one `lineup_host` process running the whole errand deployment (by default
+// config/sim_coffee.yaml: simulator, drivers, rendered stereo, people detection, localisation,
+// navigation, stand_in_line, cup detection, errand) on a scenario family with its own seed, in a
+// DDS domain and shared-memory directory of its own. This program orders the coffee the way
+// `lineup order coffee` does, watches errand/status, line/status and the simulator's ground truth
+// (allowed here: this is an evaluation tool), stops the host by its PID, and judges:
+//   success = the errand reports DONE, and by the world's own rule the robot joined the line
+//             (sim/ground_truth robot_line_index >= 0) without ever being given a place ahead of
+//             people who were already in line (no cutting in), was served, got the cup, came back
+//             to within --return-tolerance-m of where it started, and no bump panel was pressed.
+// Prints success per family and overall, side by side for "paper mode" (the improvements beyond
+// the paper switched off) and the full behaviour, the simulated/wall time ratio, and the reason
+// for every failure; each failed trial keeps its deployment, host log and trace PNG in --out.
+//
+//   lineup_bench_errand_trials --trials 200 --modes both --jobs 2 --out /tmp/trials
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <lineup/core/header.hpp>
+#include <lineup/map/occupancy_map.hpp>
+#include <lineup/topics.hpp>
+
+#include "support/observer.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace msg = lineup::msg;
+namespace topics = lineup::topics;
+using namespace std::chrono_literals;
+using SteadyClock = std::chrono::steady_clock;
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_signal(int) { g_interrupted = true; }
+
+// The scenario families of issue 6 and the scenario file each one varies by seed.
+const std::vector<std::pair<std::string, std::string>> kFamilies = {
+    {"empty", "scenarios/empty_counter.yaml"},     {"short", "scenarios/line_of_3.yaml"},
+    {"long", "scenarios/line_of_6.yaml"},          {"curved", "scenarios/curved_line.yaml"},
+    {"late_joiner", "scenarios/late_joiner.yaml"}, {"bystander", "scenarios/bystander_near_end.yaml"},
+    {"mixed", "scenarios/mixed_orientations.yaml"}, {"varied", "scenarios/varied_bodies.yaml"},
+    {"moving", "scenarios/line_moving.yaml"},
+};
+
+struct Options {
+  fs::path source_dir;
+  fs::path host_exe;
+  fs::path deployment;
+  fs::path out_dir = "errand_trials";
+  std::vector<std::string> families;
+  std::string modes = "full";  // full | paper | both
+  int trials = 18;
+  int jobs = 1;
+  std::uint32_t seed = 1000;
+  int first_domain = 220;
+  double sim_limit_s = 1200.0;
+  double wall_limit_s = 900.0;
+  double return_tolerance_m = 0.6;
+  std::string places = "maps/xavier_floor.places.yaml";
+  std::string return_place;  // empty: the robot's start pose
+  bool keep_all = false;
+};
+
+struct Trial {
+  int index = 0;
+  std::string family;
+  std::string scenario;
+  std::uint32_t seed = 0;
+  bool paper_mode = false;
+};
+
+struct Verdict {
+  bool success = false;
+  std::string reason;
+  double sim_s = 0.0;
+  double wall_s = 0.0;
+  int people_ahead_at_join = -1;
+};
+
+// ---- one trial ------------------------------------------------------------------------------
+
+struct Watch {
+  std::mutex m;
+  std::optional<msg::ErrandStatus> status;
+  bool errand_seen = false;
+  bool joined = false;             // robot_line_index >= 0 seen
+  int first_index = -1;            // the robot's place when it first joined
+  int in_line_before_join = 0;     // people in line in the last ground truth before joining
+  int best_index = 1 << 30;        // smallest place seen (0 = at the point of service)
+  bool cut_in = false;
+  bool served = false;
+  bool cup = false;
+  bool bumped = false;
+  std::uint32_t bump_bits = 0;
+  double sim_s = 0.0;
+  bool have_start = false;
+  msg::Pose2D start;
+  msg::Pose2D last;
+  int last_in_line = 0;
+  int last_index = -1;
+};
+
+pid_t spawn_host(const Options& opt, const fs::path& config, int domain, const fs::path& log) {
+  std::vector<std::string> args = {opt.host_exe.string(), "--config", config.string(), "--domain",
+                                    std::to_string(domain), "--log-level", "warn"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string s(*e);
+    if (s.rfind("LINEUP_SHM_DIR=", 0) == 0 || s.rfind("LINEUP_DOMAIN=", 0) == 0) continue;
+    env.push_back(s);
+  }
+  env.push_back("LINEUP_SHM_DIR=/dev/shm/lineup_trial_" + std::to_string(getpid()) + "_" + std::to_string(domain));
+  env.push_back("LINEUP_DOMAIN=" + std::to_string(domain));
+  if (!std::getenv("LINEUP_DDS_PROFILES"))
+    env.push_back("LINEUP_DDS_PROFILES=" + (opt.source_dir / "config/dds/lineup.xml").string());
+  std::vector<char*> envp;
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, opt.host_exe.c_str(), &fa, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error("cannot start " + opt.host_exe.string() + ": " + std::strerror(rc));
+  return pid;
+}
+
+// Ends the host we started (by its PID): SIGINT for an orderly shutdown, SIGKILL after 15 s.
+void stop_host(pid_t pid) {
+  if (pid <= 0) return;
+  kill(pid, SIGINT);
+  const auto deadline = SteadyClock::now() + 15s;
+  int status = 0;
+  while (SteadyClock::now() < deadline) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return;
+    std::this_thread::sleep_for(50ms);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+}
+
+bool host_exited(pid_t pid, int* status) { return waitpid(pid, status, WNOHANG) == pid; }
+
+fs::path write_deployment(const Options& opt, const Trial& t, const fs::path& dir) {
+  YAML::Node root = YAML::LoadFile(opt.deployment.string());
+  for (auto c : root["components"]) {
+    const std::string lib = c["library"].as<std::string>("");
+    if (lib == "simulator") {
+      c["parameters"]["scenario"] = (opt.source_dir / "config" / t.scenario).string();
+      c["parameters"]["seed"] = t.seed;
+      c["parameters"]["real_time_factor"] = 0.0;
+      c["parameters"]["trace_dir"] = dir.string();
+    } else if (lib == "stand_in_line") {
+      c["parameters"]["paper_mode"] = t.paper_mode;
+    }
+  }
+  const fs::path path = dir / "deployment.yaml";
+  std::ofstream(path) << root << "\n";
+  return path;
+}
+
+msg::Pose2D place_pose(const lineup::map::Places& places, const std::string& name) {
+  const auto& p = places.pose(name);
+  msg::Pose2D m;
+  m.x_m(p.x_m);
+  m.y_m(p.y_m);
+  m.theta_rad(p.theta_rad);
+  return m;
+}
+
+Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::map::Places& places) {
+  Verdict v;
+  const fs::path dir = opt.out_dir / (t.family + (t.paper_mode ? "_paper_" : "_full_") + std::to_string(t.seed));
+  fs::create_directories(dir);
+  const fs::path config = write_deployment(opt, t, dir);
+  const auto wall_start = SteadyClock::now();
+
+  lineup::test::Observer obs(domain);
+  Watch w;
+  auto status_sub = obs.context.subscribe(topics::kErrandStatus, [&](const msg::ErrandStatus& s) {
+    std::lock_guard lock(w.m);
+    w.status = s;
+    w.errand_seen = true;
+  });
+  auto truth_sub = obs.context.subscribe(topics::kSimGroundTruth, [&](const msg::GroundTruth& g) {
+    std::lock_guard lock(w.m);
+    w.sim_s = static_cast<double>(g.header().stamp_ns()) * 1e-9;
+    if (!w.have_start) {
+      w.start = g.robot_pose();
+      w.have_start = true;
+    }
+    w.last = g.robot_pose();
+    int in_line = 0;
+    for (const auto& p : g.people()) in_line += p.in_line() ? 1 : 0;
+    const int idx = g.robot_line_index();
+    if (idx >= 0 && !w.joined) {
+      w.joined = true;
+      w.first_index = idx;
+      w.in_line_before_join = w.last_in_line;
+    }
+    // Cutting in: the robot given a place ahead of someone who was in line before it, i.e. its
+    // index falls while the number of people ahead did not.
+    if (idx >= 0 && w.last_index >= 0 && idx < w.last_index && in_line >= w.last_in_line) w.cut_in = true;
+    if (idx >= 0) w.best_index = std::min(w.best_index, idx);
+    w.last_index = idx;
+    w.last_in_line = in_line;
+    w.served = w.served || g.robot_served() != 0;
+    w.cup = w.cup || g.cup_in_holder() != 0;
+    if (g.robot_bump_bits() != 0) {
+      w.bumped = true;
+      w.bump_bits = g.robot_bump_bits();
+    }
+  });
+  auto order_pub = obs.context.publisher(topics::kErrandOrder);
+
+  const pid_t pid = spawn_host(opt, config, domain, dir / "host.log");
+  bool ordered = false;
+  int exit_status = 0;
+  bool exited = false;
+  std::string reason;
+  while (!g_interrupted) {
+    std::this_thread::sleep_for(50ms);
+    if (host_exited(pid, &exit_status)) {
+      exited = true;
+      reason = "the host exited early (status " + std::to_string(exit_status) + "), see host.log";
+      break;
+    }
+    const double wall_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+    std::lock_guard lock(w.m);
+    if (!ordered && w.errand_seen && w.have_start && order_pub.matched() > 0) {
+      msg::ErrandOrder o;
+      lineup::stamp(o.header(), lineup::Nanos{0}, 0, "map");
+      o.point_of_service(place_pose(places, "point_of_service"));
+      o.return_pose(opt.return_place.empty() ? w.start : place_pose(places, opt.return_place));
+      o.order_id(static_cast<std::uint32_t>(t.index + 1));
+      o.action(msg::ERRAND_ACTION_START);
+      o.item("coffee");
+      o.phrase("One coffee, please.");
+      ordered = order_pub.publish(o);
+    }
+    if (w.status && w.status->order_id() == static_cast<std::uint32_t>(t.index + 1)) {
+      const auto phase = w.status->phase();
+      if (phase == msg::ERRAND_PHASE_DONE) break;
+      if (phase == msg::ERRAND_PHASE_FAILED) {
+        reason = "errand failed: " + w.status->detail().to_string();
+        break;
+      }
+    }
+    if (w.sim_s > opt.sim_limit_s) {
+      reason = "simulated time limit reached";
+      break;
+    }
+    if (wall_s > opt.wall_limit_s) {
+      reason = "wall time limit reached";
+      break;
+    }
+  }
+  if (!exited) stop_host(pid);
+
+  std::lock_guard lock(w.m);
+  v.sim_s = w.sim_s;
+  v.wall_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+  v.people_ahead_at_join = w.joined ? w.first_index : -1;
+  const double return_error_m = std::hypot(w.last.x_m() - (opt.return_place.empty() ? w.start.x_m() : place_pose(places, opt.return_place).x_m()),
+                                           w.last.y_m() - (opt.return_place.empty() ? w.start.y_m() : place_pose(places, opt.return_place).y_m()));
+  if (g_interrupted && reason.empty()) reason = "interrupted";
+  if (reason.empty()) {
+    if (!w.joined) reason = "DONE reported, but the world never counted the robot in line";
+    else if (w.first_index != w.in_line_before_join)
+      reason = "joined at place " + std::to_string(w.first_index) + " with " + std::to_string(w.in_line_before_join) + " in line";
+    else if (w.cut_in) reason = "cut in";
+    else if (!w.served) reason = "never served";
+    else if (!w.cup) reason = "never got the cup";
+    else if (w.bumped) reason = "bumped (panels 0x" + [&] { std::ostringstream s; s << std::hex << w.bump_bits; return s.str(); }() + ")";
+    else if (return_error_m > opt.return_tolerance_m)
+      reason = "came back to " + std::to_string(return_error_m) + " m from the return pose";
+  }
+  v.success = reason.empty();
+  v.reason = v.success ? "ok" : reason;
+  if (v.success && !opt.keep_all) fs::remove_all(dir);
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  opt.source_dir = LINEUP_SOURCE_DIR;
+  opt.host_exe = LINEUP_HOST_EXE;
+  opt.deployment = opt.source_dir / "config/sim_coffee.yaml";
+  CLI::App app{"The coffee errand over many seeded trials, judged against the simulator's ground truth"};
+  app.add_option("--trials", opt.trials, "trials per mode, spread over the families round-robin")->check(CLI::PositiveNumber);
+  app.add_option("--families", opt.families, "families to run (default: all)")->delimiter(',');
+  app.add_option("--modes", opt.modes, "full, paper or both")->check(CLI::IsMember({"full", "paper", "both"}));
+  app.add_option("--jobs", opt.jobs, "trials at once (each is one host process)")->check(CLI::Range(1, 8));
+  app.add_option("--seed", opt.seed, "seed of the first trial; trial i uses seed + i");
+  app.add_option("--first-domain", opt.first_domain, "DDS domain of job 0; job j uses first + j")->check(CLI::Range(0, 232));
+  app.add_option("--sim-limit-s", opt.sim_limit_s, "simulated time limit per trial, s");
+  app.add_option("--wall-limit-s", opt.wall_limit_s, "wall time limit per trial, s");
+  app.add_option("--return-tolerance-m", opt.return_tolerance_m, "how near the return pose counts as back, m");
+  app.add_option("--deployment", opt.deployment, "the errand deployment to run")->check(CLI::ExistingFile);
+  app.add_option("--host", opt.host_exe, "lineup_host executable")->check(CLI::ExistingFile);
+  app.add_option("--out", opt.out_dir, "where failed trials keep their deployment, log and trace");
+  app.add_flag("--keep-all", opt.keep_all, "keep the files of successful trials too");
+  CLI11_PARSE(app, argc, argv);
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+
+  std::vector<std::pair<std::string, std::string>> families;
+  for (const auto& f : kFamilies)
+    if (opt.families.empty() || std::find(opt.families.begin(), opt.families.end(), f.first) != opt.families.end())
+      families.push_back(f);
+  for (const auto& name : opt.families)
+    if (std::none_of(kFamilies.begin(), kFamilies.end(), [&](const auto& f) { return f.first == name; })) {
+      std::fprintf(stderr, "--families: unknown family '%s'\n", name.c_str());
+      return 2;
+    }
+  const auto places = lineup::map::load_places(opt.source_dir / "config" / opt.places);
+
+  std::vector<bool> modes;
+  if (opt.modes != "paper") modes.push_back(false);
+  if (opt.modes != "full") modes.push_back(true);
+  std::vector<Trial> trials;
+  for (bool paper : modes)
+    for (int i = 0; i < opt.trials; ++i) {
+      const auto& f = families[static_cast<std::size_t>(i) % families.size()];
+      trials.push_back({static_cast<int>(trials.size()), f.first, f.second, opt.seed + static_cast<std::uint32_t>(i), paper});
+    }
+  fs::create_directories(opt.out_dir);
+
+  std::vector<Verdict> verdicts(trials.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex print_mutex;
+  const auto wall_start = SteadyClock::now();
+  std::vector<std::thread> workers;
+  for (int j = 0; j < opt.jobs; ++j)
+    workers.emplace_back([&, j] {
+      for (std::size_t i = next++; i < trials.size() && !g_interrupted; i = next++) {
+        try {
+          verdicts[i] = run_trial(opt, trials[i], opt.first_domain + j, places);
+        } catch (const std::exception& e) {
+          verdicts[i].reason = e.what();
+        }
+        std::lock_guard lock(print_mutex);
+        const auto& t = trials[i];
+        std::printf("%3zu %-11s %-5s seed %-5u %-4s sim %6.1f s wall %6.1f s  %s\n", i, t.family.c_str(),
+                    t.paper_mode ? "paper" : "full", t.seed, verdicts[i].success ? "OK" : "FAIL", verdicts[i].sim_s,
+                    verdicts[i].wall_s, verdicts[i].reason.c_str());
+        std::fflush(stdout);
+      }
+    });
+  for (auto& w : workers) w.join();
+  const double wall_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+
+  // ---- summary: success per family, full vs paper mode
+  std::ofstream csv(opt.out_dir / "trials.csv");
+  csv << "index,family,mode,seed,success,sim_s,wall_s,reason\n";
+  double sim_total_s = 0.0;
+  std::map<std::string, std::array<int, 4>> table;  // family -> ok_full, n_full, ok_paper, n_paper
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const auto& t = trials[i];
+    const auto& v = verdicts[i];
+    csv << i << ',' << t.family << ',' << (t.paper_mode ? "paper" : "full") << ',' << t.seed << ',' << v.success << ','
+        << v.sim_s << ',' << v.wall_s << ",\"" << v.reason << "\"\n";
+    sim_total_s += v.sim_s;
+    auto& row = table[t.family];
+    const int k = t.paper_mode ? 2 : 0;
+    row[k] += v.success ? 1 : 0;
+    row[k + 1] += 1;
+  }
+  std::printf("\n%-12s %14s %14s\n", "family", "full", "paper mode");
+  std::array<int, 4> all{};
+  auto cell = [](int ok, int n) {
+    char b[32];
+    if (n == 0) return std::string("-");
+    std::snprintf(b, sizeof b, "%d/%d %5.1f%%", ok, n, 100.0 * ok / n);
+    return std::string(b);
+  };
+  for (const auto& [family, row] : table) {
+    std::printf("%-12s %14s %14s\n", family.c_str(), cell(row[0], row[1]).c_str(), cell(row[2], row[3]).c_str());
+    for (int k = 0; k < 4; ++k) all[static_cast<std::size_t>(k)] += row[static_cast<std::size_t>(k)];
+  }
+  std::printf("%-12s %14s %14s\n", "overall", cell(all[0], all[1]).c_str(), cell(all[2], all[3]).c_str());
+  std::printf("goal: full >= 99%% (the paper: 70%%)  %s\n",
+              all[1] == 0 ? "-" : (all[0] >= 0.99 * all[1] ? "MET" : "NOT MET"));
+  std::printf("wall %.0f s for %zu trials with %d job(s); simulated %.0f s; simulated/wall %.2f\n", wall_s, trials.size(),
+              opt.jobs, sim_total_s, wall_s > 0 ? sim_total_s / wall_s : 0.0);
+  std::printf("results: %s\n", (opt.out_dir / "trials.csv").c_str());
+  return g_interrupted ? 130 : 0;
+}
