@@ -14,6 +14,7 @@
 // | sim/base/laser   | out | msg::LaserStripeScan | sensor  | laser_rate_hz (10 Hz)        | m; +inf = no return    |
 // | sim/cup/state    | out | msg::CupState        | state   | 5 Hz, and on change          | the World's cup holder |
 // | sim/camera/stereo | out | msg::StereoFrame    | sensor  | camera_rate_hz (5 Hz; 0 off) | rendered pair, loaned; stamp = time shown |
+// | sim/cup/image    | out | msg::MonoImage       | sensor  | cup_camera_rate_hz (5 Hz)    | cup-holder camera, lighting flicker |
 // | sim/head/state   | in  | msg::PanTiltState    | state   | from the sim PanTilt backend | head pan/tilt for the cameras |
 // | sim/base/cmd     | in  | msg::VelocityCommand | command | from the sim base backend    | m/s, rad/s             |
 // | sim/speech/heard | in  | msg::SpeechRequest   | event   | from the sim speech backend  | what the attendant hears |
@@ -23,7 +24,8 @@
 // ground_truth_rate_hz, cmd_timeout_s (device watchdog, default 1.0 s), battery_v; cameras:
 // camera_rate_hz (5, simulated time; 0 = no images), camera_width_px (640), camera_height_px
 // (480), camera_focal_px (500), camera_baseline_m (0.12), camera_noise_sigma (2 grey levels),
-// camera_tilt_axis_z_m (1.20), camera_threads (1).
+// camera_tilt_axis_z_m (1.20), camera_threads (1); cup-holder camera: cup_camera_rate_hz (5),
+// cup_noise_sigma (2), cup_flicker (0.06), cup_light_drift (0.12).
 //
 // Cameras: at each camera tick the step loop snapshots the world (people, robot pose, head
 // state) and hands it to a render thread; stepping goes on meanwhile, but not past the next
@@ -31,8 +33,6 @@
 // frame (deterministic) and a slow render slows simulated time instead of dropping frames. The
 // executor only copies the finished pair into a loan and publishes it. Nothing is rendered while
 // sim/camera/stereo has no reader. The World never depends on the images: its trace stays the same.
-//
-// TODO(issue 3): the cup-holder camera image (render_cup_holder); sim/cup/state is published.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -52,6 +52,7 @@
 #include <lineup/topics.hpp>
 #include <spdlog/spdlog.h>
 
+#include "lineup/sim/render/cup_holder.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
 #include "lineup/sim/render/world_scene.hpp"
 #include "lineup/sim/scenario.hpp"
@@ -168,6 +169,14 @@ class Simulator final : public lineup::Component {
     cam.mount.tilt_axis_z_m =
         params.get_in_range<double>("camera_tilt_axis_z_m", 1.20, 0.1, 3.0, "head tilt axis above the floor, m");
     cam.threads = params.get_in_range<int>("camera_threads", 1, 1, 16, "render threads");
+    const double cup_hz = params.get_in_range<double>("cup_camera_rate_hz", 5.0, 0.0, 100.0,
+                                                      "cup-holder image rate, simulated time; 0 = no images");
+    cup_camera_.noise_sigma =
+        params.get_in_range<double>("cup_noise_sigma", 2.0, 0.0, 50.0, "cup-holder image noise, grey levels");
+    cup_lighting_.flicker_amplitude = params.get_in_range<double>(
+        "cup_flicker", 0.06, 0.0, 0.45, "cup-holder image: per-frame brightness flicker, relative amplitude");
+    cup_lighting_.drift_amplitude = params.get_in_range<double>(
+        "cup_light_drift", 0.12, 0.0, 0.45, "cup-holder image: slow brightness drift, relative amplitude");
 
     const auto path = resolve_config_path(scenario);
     try {
@@ -184,6 +193,8 @@ class Simulator final : public lineup::Component {
     truth_every_ = every(truth_hz);
     cup_every_ = every(5.0);
     camera_every_ = camera_hz > 0.0 ? every(camera_hz) : 0;
+    cup_image_every_ = cup_hz > 0.0 ? every(cup_hz) : 0;
+    if (cup_image_every_ > 0) cup_image_pub_ = ctx.publisher(topics::kSimCupImage);
     if (camera_every_ > 0) {
       try {
         cam.validate();
@@ -400,6 +411,7 @@ class Simulator final : public lineup::Component {
     const bool cup = world_->cup_in_holder();
     if (all || tick_ % cup_every_ == 0 || cup != last_cup_) publish_cup(now, cup);
     last_cup_ = cup;
+    if (cup_image_every_ > 0 && (all || tick_ % cup_image_every_ == 0)) publish_cup_image(now, cup);
   }
 
   void publish_odometry(Nanos now) {
@@ -526,6 +538,35 @@ class Simulator final : public lineup::Component {
     cup_pub_.publish(m);
   }
 
+  // The cup-holder camera looking into the holder (render_cup_holder: ~1 ms at 160x120, so it is
+  // rendered inline). The frame index seeds the noise and the flicker: the same run gives the
+  // same images whoever listens.
+  void publish_cup_image(Nanos now, bool cup) {
+    if (cup_image_pub_.matched() == 0) return;
+    const std::uint64_t frame = tick_ / cup_image_every_;
+    render::CupHolderCameraConfig c = cup_camera_;
+    render::cup_lighting(cup_lighting_, static_cast<double>(now.count()) * 1e-9, frame, world_->scenario().seed, c.gain,
+                         c.offset_grey);
+    const render::Image8 img = render::render_cup_holder(cup, frame ^ (world_->scenario().seed << 32), c);
+    auto loan = cup_image_pub_.loan();
+    if (!loan) {
+      if (cup_no_loan_++ == 0) ctx_->log().warn("sim/cup/image: no loan (pool exhausted), frame dropped");
+      return;
+    }
+    msg::MonoImage& m = *loan;
+    lineup::stamp(m.header(), now, cup_image_seq_++, "cup_camera");
+    m.width(static_cast<std::uint32_t>(img.width));
+    m.height(static_cast<std::uint32_t>(img.height));
+    m.step(static_cast<std::uint32_t>(img.width));
+    m.data_size(static_cast<std::uint32_t>(img.data.size()));
+    m.exposure_s(0.0f);
+    m.gain_db(static_cast<float>(20.0 * std::log10(c.gain)));
+    m.encoding(msg::IMAGE_ENCODING_MONO8);
+    m.reserved().fill(0);
+    std::memcpy(m.data().data(), img.data.data(), img.data.size());
+    loan.publish();
+  }
+
   lineup::Context* ctx_ = nullptr;
   std::unique_ptr<lineup::sim::World> world_;
   double rtf_ = 1.0;
@@ -566,6 +607,12 @@ class Simulator final : public lineup::Component {
   bool waiting_for_render_ = false;
   lineup::Publisher<msg::StereoFrame> camera_pub_;
   lineup::Subscription head_sub_;
+  // Cup-holder camera
+  std::uint64_t cup_image_every_ = 0;  // steps per image; 0 = off
+  std::uint64_t cup_image_seq_ = 0, cup_no_loan_ = 0;
+  render::CupHolderCameraConfig cup_camera_;
+  render::CupLighting cup_lighting_;
+  lineup::Publisher<msg::MonoImage> cup_image_pub_;
   std::unique_ptr<RenderWorker> render_;  // last: its thread posts into the members above
 };
 

@@ -28,7 +28,7 @@ components:
     library: speech
     parameters:
       backend: sim
-  - name: cup
+  - name: cup                              # cup/image, rendered by the simulator (cup_camera_rate_hz, 5 Hz)
     library: cup_camera
     parameters:
       backend: sim

@@ -16,7 +16,6 @@ void register_backends(Registry<PanTilt>& r);
 void register_backends(Registry<Speech>& r);
 void register_backends(Registry<CupDetector>& r);
 void register_backends(Registry<StereoCamera>& r);  // sim_camera.cpp
-// No mono Camera backend yet (the cup-holder camera image is a later step).
-inline void register_backends(Registry<Camera>&) {}
+void register_backends(Registry<Camera>& r);        // sim_camera.cpp: the cup-holder camera
 
 }  // namespace lineup::hal::sim

@@ -1,4 +1,4 @@
-// `sim` backend of the stereo pair: the simulator's rendered frames.
+// `sim` backends of the cameras. The stereo pair: the simulator's rendered frames.
 //
 // | topic             | dir | type             | QoS    | notes                                   |
 // |-------------------|-----|------------------|--------|-----------------------------------------|
@@ -86,7 +86,59 @@ class SimStereoCamera final : public StereoCamera {
   std::function<void(const StereoPairView&)> listener_;
 };
 
+// `sim` backend of the cup-holder camera: the simulator's rendered sim/cup/image. The simulated
+// camera has fixed exposure and gain; apply() records the settings and they are reported back.
+//
+// | topic         | dir | type           | QoS    | notes                                    |
+// |---------------|-----|----------------|--------|------------------------------------------|
+// | sim/cup/image | in  | msg::MonoImage | sensor | mono8, stamp = simulated capture time   |
+class SimMonoCamera final : public Camera {
+ public:
+  explicit SimMonoCamera(Context& ctx) : ctx_(ctx) {
+    sub_ = ctx.subscribe(topics::kSimCupImage, [this](const msg::MonoImage& m) { receive(m); });
+  }
+  CameraSettings settings() const override { return settings_; }
+  void apply(const CameraSettings& settings) override { settings_ = settings; }
+  std::optional<MonoFrame> latest() const override { return latest_; }
+  void on_frame(std::function<void(const MonoFrame&)> listener) override { listener_ = std::move(listener); }
+
+ private:
+  void receive(const msg::MonoImage& m) {
+    const bool fits = valid_geometry(m.width(), m.height(), m.step(), m.data().size()) &&
+                      m.data_size() == static_cast<std::size_t>(m.step()) * m.height();
+    if (!fits || m.encoding() != msg::IMAGE_ENCODING_MONO8) {
+      if (rejected_++ == 0) {
+        ctx_.log().warn("sim cup camera: image {} rejected ({}), further rejections counted silently",
+                        m.header().seq(), !fits ? "bad geometry" : "not mono8");
+      }
+      return;
+    }
+    MonoFrame f;
+    f.capture_stamp = Nanos(static_cast<std::int64_t>(m.header().stamp_ns()));
+    f.seq = m.header().seq();
+    f.width = m.width();
+    f.height = m.height();
+    f.step = m.step();
+    f.settings.exposure_s = m.exposure_s();
+    f.settings.gain_db = m.gain_db();
+    f.data.assign(m.data().begin(), m.data().begin() + m.data_size());
+    latest_ = std::move(f);
+    if (listener_) listener_(*latest_);
+  }
+
+  Context& ctx_;
+  CameraSettings settings_;
+  std::optional<MonoFrame> latest_;
+  std::uint64_t rejected_ = 0;
+  Subscription sub_;
+  std::function<void(const MonoFrame&)> listener_;
+};
+
 }  // namespace
+
+void register_backends(Registry<Camera>& r) {
+  r.add("sim", [](Context& ctx) { return std::make_unique<SimMonoCamera>(ctx); });
+}
 
 void register_backends(Registry<StereoCamera>& r) {
   r.add("sim", [](Context& ctx) { return std::make_unique<SimStereoCamera>(ctx); });

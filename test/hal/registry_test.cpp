@@ -44,7 +44,7 @@ class FakePanTilt final : public lineup::hal::PanTilt {
 
 }  // namespace
 
-TEST_CASE("the sim family is built in for every device but the mono camera") {
+TEST_CASE("the sim family is built in for every device") {
   CHECK(lineup::hal::Registry<lineup::hal::MobileBase>::instance().names() == std::vector<std::string>{"sim"});
   CHECK(lineup::hal::Registry<lineup::hal::RangeRing>::instance().contains("sim"));
   CHECK(lineup::hal::Registry<lineup::hal::LaserStripe>::instance().contains("sim"));
@@ -54,7 +54,7 @@ TEST_CASE("the sim family is built in for every device but the mono camera") {
   CHECK(lineup::hal::Registry<lineup::hal::CupDetector>::instance().contains("sim"));
   // The stereo pair: only the simulator's frames so far (no real-camera backend is named).
   CHECK(lineup::hal::Registry<lineup::hal::StereoCamera>::instance().names() == std::vector<std::string>{"sim"});
-  CHECK(lineup::hal::Registry<lineup::hal::Camera>::instance().names().empty());
+  CHECK(lineup::hal::Registry<lineup::hal::Camera>::instance().names() == std::vector<std::string>{"sim"});
 }
 
 TEST_CASE("an unknown backend is refused naming the component, the key and the known names") {
@@ -65,7 +65,8 @@ TEST_CASE("an unknown backend is refused naming the component, the key and the k
                         Catch::Contains("unknown MobileBase backend 'rwi_b24'") && Catch::Contains("(known: sim)"));
   Fixture g("{camera: v4l2}");
   CHECK_THROWS_WITH(lineup::hal::open<lineup::hal::Camera>(*g.context, "camera"),
-                    Catch::Contains("parameter 'camera'") && Catch::Contains("(known: none)"));
+                    Catch::Contains("parameter 'camera'") && Catch::Contains("unknown Camera backend 'v4l2'") &&
+                        Catch::Contains("(known: sim)"));
 }
 
 TEST_CASE("a registered backend is created by name, and a name is taken only once") {

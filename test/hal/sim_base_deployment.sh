@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # config/deployments/sim_base.yaml runs: all six components become active, odometry, cup
-# state, the head, stereo frames and the simulated clock flow, and SIGTERM stops the host cleanly.
+# images, the head, stereo frames and the simulated clock flow, and SIGTERM stops the host cleanly.
 set -u
 host_bin="$1"; cli="$2"; config="$3"
 domain="${LINEUP_DOMAIN:?}"
@@ -18,7 +18,7 @@ done
 cat "$work/hosts"
 [ $ok -eq 1 ] || fail "host list did not show 6 active components"
 
-for topic in base/odom cup/state head/state camera/stereo lineup/clock; do
+for topic in base/odom cup/image head/state camera/stereo lineup/clock; do
   timeout 20 "$cli" --domain "$domain" topic echo "$topic" --json -n 1 > "$work/echo" 2>&1 || fail "no sample on $topic: $(cat "$work/echo")"
   echo "$topic: $(head -c 200 "$work/echo")"
 done

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <algorithm>
 
 #include "lineup/sim/render/cup_holder.hpp"
 
@@ -54,4 +55,47 @@ TEST_CASE("cup holder config validation names the field", "[cup]") {
   c = {};
   c.width_px = 2;
   CHECK_THROWS_WITH(lr::render_cup_holder(true, 1, c), Catch::Contains("width_px"));
+}
+
+TEST_CASE("cup holder lighting drifts and flickers, deterministically and within its amplitudes", "[cup]") {
+  lr::CupLighting l;
+  double g_min = 10, g_max = 0, o_max = 0;
+  for (std::uint64_t f = 0; f < 500; ++f) {
+    double g = 0, o = 0;
+    lr::cup_lighting(l, 0.2 * static_cast<double>(f), f, 9, g, o);
+    double g2 = 0, o2 = 0;
+    lr::cup_lighting(l, 0.2 * static_cast<double>(f), f, 9, g2, o2);
+    CHECK(g == g2);
+    CHECK(o == o2);
+    g_min = std::min(g_min, g);
+    g_max = std::max(g_max, g);
+    o_max = std::max(o_max, std::abs(o));
+  }
+  CHECK(g_min >= 1.0 - l.drift_amplitude - l.flicker_amplitude);
+  CHECK(g_max <= 1.0 + l.drift_amplitude + l.flicker_amplitude);
+  CHECK(g_max - g_min > l.drift_amplitude);  // 100 s covers two drift periods
+  CHECK(o_max <= l.offset_amplitude_grey);
+  // Frame to frame the gain changes (flicker), even at the same time.
+  double a = 0, b = 0, o = 0;
+  lr::cup_lighting(l, 3.0, 1, 9, a, o);
+  lr::cup_lighting(l, 3.0, 2, 9, b, o);
+  CHECK(a != b);
+  l.flicker_amplitude = 0.7;
+  CHECK_THROWS_WITH(lr::cup_lighting(l, 0, 0, 0, a, o), Catch::Contains("flicker_amplitude"));
+}
+
+TEST_CASE("a brighter frame of the same holder is brighter by the gain", "[cup]") {
+  lr::CupHolderCameraConfig c;
+  c.noise_sigma = 0.0;
+  const lr::Image8 base = lr::render_cup_holder(false, 1, c);
+  c.gain = 1.2;
+  c.offset_grey = 3.0;
+  const lr::Image8 bright = lr::render_cup_holder(false, 1, c);
+  double sb = 0, sl = 0;
+  for (std::size_t i = 0; i < base.data.size(); ++i) {
+    sb += base.data[i];
+    sl += bright.data[i];
+  }
+  const double n = static_cast<double>(base.data.size());
+  CHECK(sl / n == Approx(1.2 * sb / n + 3.0).margin(1.0));
 }

@@ -1,5 +1,6 @@
 #pragma once
-// hal::Camera: a monochrome camera (the cup-holder camera). No backend yet.
+// hal::Camera: a monochrome camera (the cup-holder camera). Backends: `sim` (the simulator's
+// sim/cup/image).
 // hal::StereoCamera: the rectified stereo pair on the pan-tilt head, delivered as pairs of mono8
 // images with one capture stamp and the pair's pinhole calibration. Backends: `sim` (the
 // simulator's sim/camera/stereo); real cameras come in their own issue.

@@ -1,6 +1,7 @@
 #include "lineup/sim/render/cup_holder.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -30,6 +31,36 @@ void CupHolderCameraConfig::validate() const {
         std::hypot(cup_offset_x_m, cup_offset_y_m));
   }
   if (!(noise_sigma >= 0.0 && noise_sigma <= 100.0)) bad("noise_sigma", "in [0, 100]", noise_sigma);
+  if (!(gain > 0.0 && gain <= 4.0)) bad("gain", "in (0, 4]", gain);
+  if (!(std::abs(offset_grey) <= 255.0)) bad("offset_grey", "in [-255, 255]", offset_grey);
+}
+
+void CupLighting::validate() const {
+  auto bad = [](const std::string& field, const std::string& expected, double v) {
+    throw std::invalid_argument("cup holder lighting: " + field + " must be " + expected + " (got " +
+                                std::to_string(v) + ")");
+  };
+  if (!(drift_amplitude >= 0.0 && drift_amplitude < 0.5)) bad("drift_amplitude", "in [0, 0.5)", drift_amplitude);
+  if (!(drift_period_s > 0.0)) bad("drift_period_s", "> 0", drift_period_s);
+  if (!(flicker_amplitude >= 0.0 && flicker_amplitude < 0.5)) {
+    bad("flicker_amplitude", "in [0, 0.5)", flicker_amplitude);
+  }
+  if (!(offset_amplitude_grey >= 0.0 && offset_amplitude_grey <= 50.0)) {
+    bad("offset_amplitude_grey", "in [0, 50]", offset_amplitude_grey);
+  }
+}
+
+void cup_lighting(const CupLighting& l, double time_s, std::uint64_t frame, std::uint64_t seed, double& gain,
+                  double& offset_grey) {
+  using namespace detail;
+  l.validate();
+  const std::uint64_t h = mix64(mix64(seed ^ 0x11947e5ull) ^ frame);
+  const double u1 = static_cast<double>(h >> 11) * 0x1.0p-53;                   // [0, 1)
+  const double u2 = static_cast<double>(mix64(h) >> 11) * 0x1.0p-53;            // [0, 1)
+  const double phase = static_cast<double>(mix64(seed) >> 11) * 0x1.0p-53 * 2.0 * std::numbers::pi;
+  gain = 1.0 + l.drift_amplitude * std::sin(2.0 * std::numbers::pi * time_s / l.drift_period_s + phase) +
+         l.flicker_amplitude * (2.0 * u1 - 1.0);
+  offset_grey = l.offset_amplitude_grey * (2.0 * u2 - 1.0);
 }
 
 Image8 render_cup_holder(bool cup_present, std::uint64_t seed, const CupHolderCameraConfig& cfg) {
@@ -49,6 +80,8 @@ Image8 render_cup_holder(bool cup_present, std::uint64_t seed, const CupHolderCa
   const float* gauss = gaussian_table();
   const std::uint64_t stream = mix64(seed ^ 0xc0ffee00c0ffee00ull);
   const std::uint32_t tex = cfg.texture_seed;
+  const auto gain = static_cast<float>(cfg.gain);
+  const auto offset = static_cast<float>(cfg.offset_grey);
 
   for (int v = 0; v < cfg.height_px; ++v) {
     for (int u = 0; u < cfg.width_px; ++u) {
@@ -126,7 +159,7 @@ Image8 render_cup_holder(bool cup_present, std::uint64_t seed, const CupHolderCa
       }
       const double k = dot(n, light);
       const float shade = static_cast<float>(0.45 + 0.55 * (k > 0.0 ? k : 0.0)) * light_scale;
-      float grey = 235.0f * clamp01(albedo) * shade;
+      float grey = 235.0f * clamp01(albedo) * shade * gain + offset;
       if (cfg.noise_sigma > 0.0) {
         grey += static_cast<float>(cfg.noise_sigma) *
                 pixel_gaussian(gauss, stream, static_cast<std::uint32_t>(v * cfg.width_px + u));

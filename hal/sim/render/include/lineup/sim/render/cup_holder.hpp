@@ -27,10 +27,30 @@ struct CupHolderCameraConfig {
   double cup_offset_y_m = 0.0;
   double noise_sigma = 2.0;        // grey levels
   std::uint32_t texture_seed = 3;  // deck texture
+  // Lighting of this frame: grey = gain * shaded grey + offset_grey, then the noise.
+  double gain = 1.0;
+  double offset_grey = 0.0;
 
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };
+
+// Light that changes from frame to frame, so that a detector cannot compare raw grey levels:
+// a slow drift (daylight, people passing the lamp) and per-frame flicker (mains lamps against
+// the exposure), both multiplicative, plus a small offset flicker.
+struct CupLighting {
+  double drift_amplitude = 0.12;     // relative, sinusoidal
+  double drift_period_s = 47.0;      // simulated seconds
+  double flicker_amplitude = 0.06;   // relative, uniform in +-amplitude per frame
+  double offset_amplitude_grey = 4;  // grey levels, uniform in +-amplitude per frame
+
+  // Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+// The gain and offset of one frame: a function of (lighting, time_s, frame, seed) only.
+void cup_lighting(const CupLighting& lighting, double time_s, std::uint64_t frame, std::uint64_t seed,
+                  double& gain, double& offset_grey);
 
 // Renders one frame. `seed` drives only the image noise: the same seed gives the same image.
 Image8 render_cup_holder(bool cup_present, std::uint64_t seed,
