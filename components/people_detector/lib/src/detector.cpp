@@ -242,6 +242,7 @@ void DetectorConfig::validate() const {
   require(finite_positive(head_radius_m) && head_radius_m <= 0.3, "head_radius_m", "0..0.3 m");
   require(min_head_points >= 1, "min_head_points", ">= 1");
   require(std::isfinite(min_chest_score) && min_chest_score >= 0.0, "min_chest_score", ">= 0");
+  require(top_margin_px >= 0 && top_margin_px <= 1000, "top_margin_px", "0..1000 px");
 }
 
 struct PeopleDetector::Impl {
@@ -685,7 +686,14 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
                      det.confidence, det.head.x_m, det.head.z_m}) {
       finite = finite && std::isfinite(v);
     }
-    if (finite) result.people.push_back(det);
+    // Cut off by the top of the image: the top of the person (at the front of the chest
+    // ellipse) projects onto the top rows, so the body levels above are not what they seem.
+    const double top_z = chest.z - c.chest_semi_minor_m;
+    const double top_y = level.height_m - top_h;  // level frame y (down)
+    const double top_y_c = top_y * ct - top_z * st;
+    const double top_z_c = top_y * st + top_z * ct;
+    const bool cut_off = !(top_z_c > 0.0) || cy + f * top_y_c / top_z_c < c.top_margin_px;
+    if (finite && !cut_off) result.people.push_back(det);
   }
   result.timings.body_levels = levels_time;
   result.timings.hough = hough_time;

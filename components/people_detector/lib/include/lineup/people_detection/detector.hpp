@@ -97,6 +97,11 @@ struct DetectorConfig {
   int min_head_points = 5;           // fewer in the nose slice: head not found, facing unknown
   double min_chest_score = 0.25;     // normalised Hough peak (1 = all points on one rim)
 
+  // Robustness guards.
+  int top_margin_px = 3;  // a person whose top projects this close to the image's top edge (or
+                          // above it) is cut off by the frame: dropped (walls seen by a tilted
+                          // camera, people too near for their head to be in view)
+
   // Throws std::invalid_argument naming the field and the expected range.
   void validate() const;
 };
