@@ -24,6 +24,7 @@
 #include <mutex>
 #include <thread>
 
+#include "detect_command.hpp"
 #include "json_text.hpp"
 
 namespace {
@@ -286,6 +287,8 @@ int main(int argc, char** argv) {
   double host_wait_s = 2.5;
   auto* hlist = host->add_subcommand("list", "hosts and their components' states, from heartbeats");
   hlist->add_option("--wait", host_wait_s, "listening time (s)")->check(CLI::PositiveNumber);
+
+  lineup::cli::add_detect_command(app);  // lineup detect (detect_command.cpp)
 
   CLI11_PARSE(app, argc, argv);
   ::signal(SIGINT, on_signal);

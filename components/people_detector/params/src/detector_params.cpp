@@ -1,0 +1,136 @@
+#include "lineup/people_detection/detector_params.hpp"
+
+#include <lineup/core/parameters.hpp>
+
+#include <stdexcept>
+#include <string>
+
+namespace lineup::people_detection {
+
+namespace {
+
+// "DetectorConfig.disparity.block_size_px: expected ..." -> "block_size_px".
+std::string key_of(const std::string& what, const char* prefix) {
+  std::string key = what;
+  const std::string p = prefix;
+  if (key.rfind(p, 0) == 0) key = key.substr(p.size());
+  if (key.rfind("disparity.", 0) == 0) key = key.substr(10);
+  const auto colon = key.find(':');
+  return colon == std::string::npos ? std::string("config") : key.substr(0, colon);
+}
+
+}  // namespace
+
+DetectorConfig detector_config_from(Parameters& p) {
+  DetectorConfig c;
+  auto& d = c.disparity;
+  const auto matcher = p.get<std::string>("matcher", "sgbm", "stereo matcher: sgbm or bm");
+  if (matcher == "sgbm") {
+    d.matcher = MatcherKind::kSgbm;
+  } else if (matcher == "bm") {
+    d.matcher = MatcherKind::kBm;
+  } else {
+    p.fail("matcher", "must be sgbm or bm (got '" + matcher + "')");
+  }
+  d.num_disparities = p.get_in_range<int>("num_disparities", d.num_disparities, 16, 512,
+                                          "disparity search range, px (multiple of 16)");
+  d.block_size_px = p.get_in_range<int>("block_size_px", d.block_size_px, 1, 21,
+                                        "matching block, px (odd; bm: 5..21)");
+  d.uniqueness_ratio_pct = p.get_in_range<int>("uniqueness_ratio_pct", d.uniqueness_ratio_pct, 0,
+                                               100, "matcher uniqueness margin, %");
+  d.speckle_window_px = p.get_in_range<int>("speckle_window_px", d.speckle_window_px, 0, 10000,
+                                            "speckle filter region, px (0 = off)");
+  d.speckle_range_px = p.get_in_range<int>("speckle_range_px", d.speckle_range_px, 0, 64,
+                                           "speckle filter disparity range, px");
+  d.disp12_max_diff_px = p.get_in_range<int>("disp12_max_diff_px", d.disp12_max_diff_px, -1, 64,
+                                             "left-right consistency, px (-1 = off)");
+
+  c.cell_m = p.get_in_range<double>("cell_m", c.cell_m, 0.002, 0.05,
+                                    "distance map and Hough grid cell, m");
+  c.max_lateral_m = p.get_in_range<double>("max_lateral_m", c.max_lateral_m, 0.1, 20.0,
+                                           "distance map half width, m");
+  c.min_height_m = p.get_in_range<double>("min_height_m", c.min_height_m, -1.0, 4.0,
+                                          "points below this height are floor, m");
+  c.max_height_m = p.get_in_range<double>("max_height_m", c.max_height_m, 0.5, 5.0,
+                                          "points above this height are ceiling, m");
+  c.min_depth_m = p.get_in_range<double>("min_depth_m", c.min_depth_m, 0.05, 20.0,
+                                         "nearest forward distance kept, m");
+  c.max_depth_m = p.get_in_range<double>("max_depth_m", c.max_depth_m, 0.1, 20.0,
+                                         "farthest forward distance kept, m");
+  c.cell_merge_gap_m = p.get_in_range<double>("cell_merge_gap_m", c.cell_merge_gap_m, 0.0, 1.0,
+                                              "pixels of a cell within this of its nearest are averaged, m");
+  c.smoothing_gap_m = p.get_in_range<double>("smoothing_gap_m", c.smoothing_gap_m, 0.001, 1.0,
+                                             "smoothing ignores neighbours across a larger gap, m");
+  c.fill_min_neighbours = p.get_in_range<int>("fill_min_neighbours", c.fill_min_neighbours, 1, 9,
+                                              "agreeing neighbours that fill a hole (9 = never)");
+  c.cluster_link_m = p.get_in_range<double>("cluster_link_m", c.cluster_link_m, 0.002, 0.5,
+                                            "3-D distance that links two cells into a cluster, m");
+  c.min_cluster_cells = p.get_in_range<int>("min_cluster_cells", c.min_cluster_cells, 1, 1000000,
+                                            "smaller clusters are dropped, cells");
+  c.min_person_top_m = p.get_in_range<double>("min_person_top_m", c.min_person_top_m, 0.1, 4.0,
+                                              "lowest head top of a person, m");
+  c.max_person_top_m = p.get_in_range<double>("max_person_top_m", c.max_person_top_m, 0.2, 5.0,
+                                              "highest head top of a person, m");
+  c.neck_search_from_m = p.get_in_range<double>("neck_search_from_m", c.neck_search_from_m, 0.01,
+                                                2.0, "neck searched from this far below the top, m");
+  c.neck_search_to_m = p.get_in_range<double>("neck_search_to_m", c.neck_search_to_m, 0.02, 2.0,
+                                              "... to this far below the top, m");
+  c.chest_below_neck_m = p.get_in_range<double>("chest_below_neck_m", c.chest_below_neck_m, 0.01,
+                                                1.0, "chest slice below the neck, m");
+  c.slice_half_height_m = p.get_in_range<double>("slice_half_height_m", c.slice_half_height_m,
+                                                 0.0, 0.5, "half height of the chest and nose slices, m");
+  c.min_slice_points = p.get_in_range<int>("min_slice_points", c.min_slice_points, 3, 100000,
+                                           "fewest chest slice points for a detection");
+  c.max_slice_width_m = p.get_in_range<double>("max_slice_width_m", c.max_slice_width_m, 0.05,
+                                               5.0, "a wider chest slice is not a person, m");
+  c.chest_semi_major_m = p.get_in_range<double>("chest_semi_major_m", c.chest_semi_major_m, 0.01,
+                                                1.0, "chest ellipse semi-major axis, m");
+  c.chest_semi_minor_m = p.get_in_range<double>("chest_semi_minor_m", c.chest_semi_minor_m, 0.01,
+                                                1.0, "chest ellipse semi-minor axis, m");
+  c.orientation_planes = p.get_in_range<int>("orientation_planes", c.orientation_planes, 1, 180,
+                                             "Hough orientation planes over 180 degrees");
+  c.rim_sigma_m = p.get_in_range<double>("rim_sigma_m", c.rim_sigma_m, 0.001, 0.1,
+                                         "Gaussian widening of the Hough rims, m");
+  c.head_radius_m = p.get_in_range<double>("head_radius_m", c.head_radius_m, 0.01, 0.3,
+                                           "head circle radius, m");
+  c.min_head_points = p.get_in_range<int>("min_head_points", c.min_head_points, 1, 100000,
+                                          "fewest nose slice points for a head fit");
+  c.min_chest_score = p.get_in_range<double>("min_chest_score", c.min_chest_score, 0.0, 10.0,
+                                             "lowest normalised chest Hough peak");
+  c.top_margin_px = p.get_in_range<int>("top_margin_px", c.top_margin_px, 0, 1000,
+                                        "a person whose top is this near the image top is cut off, px");
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    p.fail(key_of(e.what(), "DetectorConfig."), e.what());
+  }
+  return c;
+}
+
+HeadMount head_mount_from(Parameters& p) {
+  HeadMount m;
+  m.pan_axis_x_m = p.get_in_range<double>("pan_axis_x_m", m.pan_axis_x_m, -2.0, 2.0,
+                                          "pan axis forward of the base centre, m");
+  m.pan_axis_y_m = p.get_in_range<double>("pan_axis_y_m", m.pan_axis_y_m, -2.0, 2.0,
+                                          "pan axis left of the base centre, m");
+  m.tilt_axis_z_m = p.get_in_range<double>("tilt_axis_z_m", m.tilt_axis_z_m, 0.1, 3.0,
+                                           "tilt axis above the floor, m");
+  m.camera_forward_m = p.get_in_range<double>("camera_forward_m", m.camera_forward_m, -1.0, 1.0,
+                                              "midpoint of the optical centres ahead of the tilt axis, m");
+  m.camera_lateral_m = p.get_in_range<double>("camera_lateral_m", m.camera_lateral_m, -1.0, 1.0,
+                                              "... to the left of the pan axis, m");
+  m.camera_up_m = p.get_in_range<double>("camera_up_m", m.camera_up_m, -1.0, 1.0,
+                                         "... above the tilt axis, m");
+  return m;
+}
+
+TrackerConfig tracker_config_from(Parameters& p) {
+  TrackerConfig t;
+  t.gate_m = p.get_in_range<double>("track_gate_m", t.gate_m, 0.01, 10.0,
+                                    "farthest move between frames that keeps a track id, m");
+  t.max_missed = p.get_in_range<int>("track_max_missed", t.max_missed, 0, 1000,
+                                     "frames without a detection before a track ends");
+  return t;
+}
+
+}  // namespace lineup::people_detection
