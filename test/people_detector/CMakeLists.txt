@@ -35,3 +35,10 @@ add_dependencies(lineup_people_detector_sim_tests lineup_host lineup_component_s
                  lineup_component_head_driver lineup_component_stereo_camera
                  lineup_component_people_detector)
 set_tests_properties(lineup_people_detector_sim_tests PROPERTIES TIMEOUT 90)
+
+# The shipped deployment runs and shows people (domain 142).
+add_test(NAME people_sim_vision_deployment
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_vision_deployment.sh $<TARGET_FILE:lineup_host> $<TARGET_FILE:lineup>
+                 ${PROJECT_SOURCE_DIR}/config/deployments/sim_vision.yaml)
+lineup_test_env(people_sim_vision_deployment 142)
+set_tests_properties(people_sim_vision_deployment PROPERTIES TIMEOUT 90)
