@@ -42,3 +42,11 @@ add_test(NAME people_sim_vision_deployment
                  ${PROJECT_SOURCE_DIR}/config/deployments/sim_vision.yaml)
 lineup_test_env(people_sim_vision_deployment 142)
 set_tests_properties(people_sim_vision_deployment PROPERTIES TIMEOUT 90)
+
+# The component alone in an in-process host, fed good and malformed frames (domain 143).
+lineup_catch_test(lineup_people_detector_component_tests 143 people_detector_component_test.cpp)
+target_include_directories(lineup_people_detector_component_tests PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/.. ${PROJECT_SOURCE_DIR}/test/sim_render)
+target_link_libraries(lineup_people_detector_component_tests PRIVATE lineup::sim_render)
+add_dependencies(lineup_people_detector_component_tests lineup_component_people_detector)
+set_tests_properties(lineup_people_detector_component_tests PROPERTIES TIMEOUT 150)
