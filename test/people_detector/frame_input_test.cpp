@@ -9,24 +9,12 @@
 #include <utility>
 
 #include "frame_input.hpp"
+#include "stereo_calibration.hpp"
 
 namespace pd = lineup::people_detection;
 namespace msg = lineup::msg;
 
 namespace {
-
-void calibrate(msg::CameraCalibration& c, std::uint32_t w, std::uint32_t h, bool right) {
-  const double f = 400.0, b = 0.1;
-  c.K() = {f, 0, (w - 1) / 2.0, 0, f, (h - 1) / 2.0, 0, 0, 1};
-  c.D().fill(0.0);
-  c.R() = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  c.P() = {f, 0, (w - 1) / 2.0, right ? -f * b : 0.0, 0, f, (h - 1) / 2.0, 0, 0, 0, 1, 0};
-  c.baseline_m(b);
-  c.width(w);
-  c.height(h);
-  c.distortion_model(msg::CALIBRATION_DISTORTION_NONE);
-  c.valid(1);
-}
 
 // A w x h frame with rows `step` bytes apart; pixel (u, v) of the left image is (u + 3 v) % 251.
 std::unique_ptr<msg::StereoFrame> frame(std::uint32_t w, std::uint32_t h, std::uint32_t step) {
@@ -39,8 +27,10 @@ std::unique_ptr<msg::StereoFrame> frame(std::uint32_t w, std::uint32_t h, std::u
   f->right_width(w);
   f->right_height(h);
   f->right_step(step);
-  calibrate(f->left_calibration(), w, h, false);
-  calibrate(f->right_calibration(), w, h, true);
+  lineup::test::rectified_calibration(f->left_calibration(), 400.0, (w - 1) / 2.0, (h - 1) / 2.0, 0.1,
+                                      w, h, false);
+  lineup::test::rectified_calibration(f->right_calibration(), 400.0, (w - 1) / 2.0, (h - 1) / 2.0,
+                                      0.1, w, h, true);
   for (std::uint32_t v = 0; v < h && static_cast<std::size_t>(v) * step < 307200; ++v) {
     for (std::uint32_t u = 0; u < step && static_cast<std::size_t>(v) * step + u < 307200; ++u) {
       f->left()[static_cast<std::size_t>(v) * step + u] =

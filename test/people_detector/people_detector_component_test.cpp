@@ -17,6 +17,7 @@
 
 #include "lineup/sim/render/stereo_renderer.hpp"
 #include "scenes.hpp"
+#include "stereo_calibration.hpp"
 #include "support/eventually.hpp"
 #include "support/observer.hpp"
 
@@ -32,16 +33,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 void calibrate(msg::CameraCalibration& c, const lr::StereoFrame& f, bool right) {
   const auto& k = f.intrinsics;
-  c.K() = {k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0};
-  c.D().fill(0.0);
-  c.R() = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  c.P() = {k.fx_px, 0.0, k.cx_px, right ? -k.fx_px * f.baseline_m : 0.0,
-           0.0, k.fy_px, k.cy_px, 0.0, 0.0, 0.0, 1.0, 0.0};
-  c.baseline_m(f.baseline_m);
-  c.width(static_cast<std::uint32_t>(k.width_px));
-  c.height(static_cast<std::uint32_t>(k.height_px));
-  c.distortion_model(msg::CALIBRATION_DISTORTION_NONE);
-  c.valid(1);
+  lineup::test::rectified_calibration(c, k.fx_px, k.cx_px, k.cy_px, f.baseline_m,
+                                      static_cast<std::uint32_t>(k.width_px),
+                                      static_cast<std::uint32_t>(k.height_px), right);
 }
 
 struct Output {
