@@ -206,6 +206,12 @@ void DetectorConfig::validate() const {
           "disparity.uniqueness_ratio_pct", "0..100");
   require(d.speckle_window_px >= 0, "disparity.speckle_window_px", ">= 0");
   require(d.speckle_range_px >= 0, "disparity.speckle_range_px", ">= 0");
+  require(d.sgbm_mode == SgbmMode::kSgbm || d.sgbm_mode == SgbmMode::kHh ||
+              d.sgbm_mode == SgbmMode::kSgbm3Way || d.sgbm_mode == SgbmMode::kHh4,
+          "disparity.sgbm_mode", "sgbm, hh, sgbm_3way or hh4");
+  require(d.min_disparity_px >= 0 && d.min_disparity_px <= 256, "disparity.min_disparity_px",
+          "0..256 px");
+  require(d.downscale == 1 || d.downscale == 2, "disparity.downscale", "1 or 2");
   require(cell_m >= 0.002 && cell_m <= 0.05, "cell_m", "0.002..0.05 m");
   require(finite_positive(max_lateral_m) && max_lateral_m <= 20.0, "max_lateral_m",
           "0..20 m");
@@ -312,7 +318,8 @@ DisparityImage PeopleDetector::compute_disparity(const MonoImageView& left,
   }
   const auto& dc = impl_->config.disparity;
   if (reason.empty() &&
-      (left.width_px <= dc.num_disparities + dc.block_size_px || left.height_px < dc.block_size_px)) {
+      (left.width_px / dc.downscale <= dc.min_disparity_px + dc.num_disparities + dc.block_size_px ||
+       left.height_px / dc.downscale < dc.block_size_px)) {
     reason = "images too small for num_disparities and block_size_px";
   }
   if (!reason.empty()) {

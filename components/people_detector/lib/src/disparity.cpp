@@ -1,28 +1,50 @@
 #include "disparity.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace lineup::people_detection::detail {
+
+namespace {
+
+int sgbm_mode_of(SgbmMode m) {
+  switch (m) {
+    case SgbmMode::kHh:
+      return cv::StereoSGBM::MODE_HH;
+    case SgbmMode::kSgbm3Way:
+      return cv::StereoSGBM::MODE_SGBM_3WAY;
+    case SgbmMode::kHh4:
+      return cv::StereoSGBM::MODE_HH4;
+    case SgbmMode::kSgbm:
+      break;
+  }
+  return cv::StereoSGBM::MODE_SGBM;
+}
+
+}  // namespace
 
 struct DisparityMatcher::Impl {
   DisparityConfig config;
   cv::Ptr<cv::StereoMatcher> matcher;
   cv::Mat disp16;
+  cv::Mat small_left, small_right;  // the downscaled pair (downscale 2)
 };
 
 DisparityMatcher::DisparityMatcher(const DisparityConfig& config) : impl_(std::make_unique<Impl>()) {
   impl_->config = config;
   const int bs = config.block_size_px;
   if (config.matcher == MatcherKind::kSgbm) {
-    impl_->matcher = cv::StereoSGBM::create(0, config.num_disparities, bs, 8 * bs * bs,
-                                            32 * bs * bs, config.disp12_max_diff_px, 63,
-                                            config.uniqueness_ratio_pct, config.speckle_window_px,
-                                            config.speckle_range_px, cv::StereoSGBM::MODE_SGBM);
+    impl_->matcher = cv::StereoSGBM::create(
+        config.min_disparity_px, config.num_disparities, bs, 8 * bs * bs, 32 * bs * bs,
+        config.disp12_max_diff_px, 63, config.uniqueness_ratio_pct, config.speckle_window_px,
+        config.speckle_range_px, sgbm_mode_of(config.sgbm_mode));
   } else {
     auto bm = cv::StereoBM::create(config.num_disparities, bs);
+    bm->setMinDisparity(config.min_disparity_px);
     bm->setUniquenessRatio(config.uniqueness_ratio_pct);
     bm->setSpeckleWindowSize(config.speckle_window_px);
     bm->setSpeckleRange(config.speckle_range_px);
@@ -40,24 +62,47 @@ bool DisparityMatcher::compute(const MonoImageView& left, const MonoImageView& r
                   const_cast<std::uint8_t*>(left.data.data()));
   const cv::Mat r(right.height_px, right.width_px, CV_8UC1,
                   const_cast<std::uint8_t*>(right.data.data()));
+  const int scale = impl_->config.downscale;
   try {
-    impl_->matcher->compute(l, r, impl_->disp16);
+    if (scale == 1) {
+      impl_->matcher->compute(l, r, impl_->disp16);
+    } else {
+      const cv::Size small(left.width_px / scale, left.height_px / scale);
+      cv::resize(l, impl_->small_left, small, 0.0, 0.0, cv::INTER_AREA);
+      cv::resize(r, impl_->small_right, small, 0.0, 0.0, cv::INTER_AREA);
+      impl_->matcher->compute(impl_->small_left, impl_->small_right, impl_->disp16);
+    }
   } catch (const cv::Exception& e) {
     reason = std::string("stereo matcher failed: ") + e.what();
     return false;
   }
   const cv::Mat& d = impl_->disp16;
-  if (d.type() != CV_16SC1 || d.rows != left.height_px || d.cols != left.width_px) {
+  if (d.type() != CV_16SC1 || d.rows != left.height_px / scale ||
+      d.cols != left.width_px / scale) {
     reason = "stereo matcher returned an unexpected disparity image";
     return false;
   }
-  out.width_px = d.cols;
-  out.height_px = d.rows;
-  out.disparity_px.resize(static_cast<std::size_t>(d.rows) * static_cast<std::size_t>(d.cols));
-  for (int v = 0; v < d.rows; ++v) {
-    const auto* row = d.ptr<short>(v);
-    float* o = out.disparity_px.data() + static_cast<std::size_t>(v) * d.cols;
-    for (int u = 0; u < d.cols; ++u) o[u] = row[u] > 0 ? static_cast<float>(row[u]) / 16.0f : 0.0f;
+  // OpenCV marks invalid pixels with (min_disparity - 1) * 16; disparity 0 is invalid for us too.
+  const int min_valid = std::max(1, impl_->config.min_disparity_px * 16);
+  const float to_px = static_cast<float>(scale) / 16.0f;
+  out.width_px = left.width_px;
+  out.height_px = left.height_px;
+  out.disparity_px.assign(
+      static_cast<std::size_t>(left.height_px) * static_cast<std::size_t>(left.width_px), 0.0f);
+  for (int v = 0; v < left.height_px; ++v) {
+    const int sv = v / scale;
+    if (sv >= d.rows) continue;
+    const auto* row = d.ptr<short>(sv);
+    float* o = out.disparity_px.data() + static_cast<std::size_t>(v) * left.width_px;
+    const int w = std::min(left.width_px, d.cols * scale);
+    if (scale == 1) {
+      for (int u = 0; u < w; ++u) o[u] = row[u] >= min_valid ? row[u] * to_px : 0.0f;
+    } else {
+      for (int u = 0; u < w; ++u) {
+        const short s = row[u / scale];
+        o[u] = s >= min_valid ? s * to_px : 0.0f;
+      }
+    }
   }
   return true;
 }

@@ -48,6 +48,10 @@ namespace lineup::people_detection {
 
 enum class MatcherKind : std::uint8_t { kSgbm, kBm };
 
+// OpenCV's StereoSGBM modes: kSgbm 5 paths, kHh the full 8 paths, kSgbm3Way and kHh4 the faster
+// variants (see docs/detection_benchmarks.md for what each costs here).
+enum class SgbmMode : std::uint8_t { kSgbm, kHh, kSgbm3Way, kHh4 };
+
 struct DisparityConfig {
   MatcherKind matcher = MatcherKind::kSgbm;
   int num_disparities = 64;        // px, a positive multiple of 16 (64: down to 0.94 m at f b = 60)
@@ -56,6 +60,14 @@ struct DisparityConfig {
   int speckle_window_px = 100;     // 0 = no speckle filter
   int speckle_range_px = 2;        // px
   int disp12_max_diff_px = 1;      // left-right check; < 0 = off
+  SgbmMode sgbm_mode = SgbmMode::kSgbm;  // StereoSGBM only
+  // Smallest disparity searched, px (in the matched pair's pixels); the range searched is
+  // min_disparity_px .. min_disparity_px + num_disparities - 1. 0 reaches to infinity.
+  int min_disparity_px = 0;
+  // 1: match the full pair; 2: match the pair downscaled by 2 (area mean), then scale the
+  // disparity back up (nearest, values x 2) to the input size. num_disparities,
+  // min_disparity_px and block_size_px are then in half-size pixels.
+  int downscale = 1;
 };
 
 struct DetectorConfig {

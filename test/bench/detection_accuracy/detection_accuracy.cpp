@@ -1,0 +1,424 @@
+// Benchmark: accuracy of the stereo people detector in the simulator's renderer, against the
+// paper's Figures 13-15, and beside PCL's people module on the same point clouds.
+//
+//   lineup_bench_detection_accuracy [--out DIR] [--distances 1,1.5,...] [--offsets -0.7,0,0.7]
+//       [--orientations 8] [--shapes 5] [--trials 5] [--empty-frames 200] [--matcher sgbm]
+//       [--no-pcl] [--quick]
+//
+// Grid: every shape x trial at every distance (chest centre, metres ahead), lateral offset (a
+// fraction of the half-width of the view at that distance, less the person's half-width) and
+// view angle (0 = the person faces the camera, 180 = we see the back). A trial has its own
+// clothing texture, image noise and pose jitter (+-2 cm, +-3 degrees). Writes DIR/trials.csv,
+// DIR/empty.csv and DIR/error_vs_{distance,offset,view}.png, and prints each goal of issue 4 with
+// the measured value and MET / NOT MET. Exit code 1 when the benchmark breaks (nobody detected, a
+// NaN), never for a goal.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/utility.hpp>
+
+#include "bench_people.hpp"
+#include "lineup/sim/render/stereo_renderer.hpp"
+#include "pcl_people.hpp"
+#include "plot.hpp"
+#include "scenes.hpp"
+
+namespace det = lineup::bench::detection;
+namespace pd = lineup::people_detection;
+namespace lr = lineup::sim::render;
+using lineup::sim::Person;
+using lineup::sim::Pose2;
+
+namespace {
+
+constexpr double kDeg = 180.0 / det::kPi;
+
+struct Trial {
+  int shape = 0, trial = 0;
+  double distance_m = 0.0, offset = 0.0, lateral_m = 0.0, view_deg = 0.0;
+  det::Truth truth;
+  bool in_view = true;  // no pixel of the person on the image border
+  bool detected = false;
+  int detections = 0, false_persons = 0;
+  pd::Detection d;
+  double depth_err_m = 0.0, horiz_err_m = 0.0, pos_err_m = 0.0, orient_err_deg = 0.0;
+  bool facing_right = false;
+  bool pcl_detected = false;
+  double pcl_x_m = 0.0, pcl_z_m = 0.0, pcl_err_m = 0.0;
+  int pcl_false = 0;
+  double cpu_disparity_ms = 0.0, cpu_ours_ms = 0.0, cpu_pcl_ms = 0.0;
+};
+
+bool touches_border(const lr::StereoFrame& f, std::uint32_t id) {
+  const auto& L = f.labels;
+  auto is_person = [&](int u, int v) {
+    const lr::Label l = L.at(u, v);
+    return lr::label_kind(l) == lr::SurfaceKind::kPerson && lr::label_index(l) == (id & 0xffffu);
+  };
+  for (int u = 0; u < L.width; ++u) {
+    if (is_person(u, 0)) return true;
+  }
+  for (int v = 0; v < L.height; ++v) {
+    if (is_person(0, v) || is_person(L.width - 1, v)) return true;
+  }
+  return false;
+}
+
+const char* facing_name(pd::Facing f) {
+  return f == pd::Facing::kFront ? "front" : f == pd::Facing::kBack ? "back" : "unknown";
+}
+
+// Rooms of walls and furniture, nobody in them: the robot at a random place, boxes of counter,
+// table, shelf, cabinet, pillar and coat-stand sizes in front of it (within 1-4.5 m).
+lr::StaticScene empty_scene(det::Rng& rng, Pose2& robot) {
+  const double w = rng.uniform(5.0, 8.0), h = rng.uniform(4.0, 7.0);
+  auto map = lr::test::room_map(w, h, 0.0, 0.0);
+  struct Kind {
+    double l, d, h;
+  };
+  const Kind kinds[] = {{1.8, 0.6, 1.05}, {1.2, 0.8, 0.75}, {0.9, 0.35, 1.8},
+                        {0.8, 0.5, 1.2},  {0.4, 0.4, 2.5},  {0.3, 0.3, 1.75}};
+  robot = {rng.uniform(0.6, 1.5), rng.uniform(1.0, h - 1.0), rng.uniform(-0.4, 0.4)};
+  std::vector<lr::Box> boxes;
+  const int n = 2 + static_cast<int>(rng.next() % 4);
+  for (int i = 0; i < n; ++i) {
+    const Kind& k = kinds[rng.next() % 6];
+    const double r = rng.uniform(1.0, 4.5), a = robot.theta_rad + rng.uniform(-0.5, 0.5);
+    lr::Box b;
+    b.pose = {robot.x_m + r * std::cos(a), robot.y_m + r * std::sin(a), rng.uniform(0.0, det::kPi)};
+    b.length_m = k.l;
+    b.depth_m = k.d;
+    b.height_m = k.h;
+    b.texture_seed = static_cast<std::uint32_t>(rng.next() % 1000);
+    boxes.push_back(b);
+  }
+  return lr::StaticScene(map, boxes);
+}
+
+std::vector<double> parse_list(const std::string& s, const char* what) {
+  std::vector<double> out;
+  std::size_t pos = 0;
+  while (pos < s.size()) {
+    std::size_t end = s.find(',', pos);
+    if (end == std::string::npos) end = s.size();
+    const std::string item = s.substr(pos, end - pos);
+    try {
+      out.push_back(std::stod(item));
+    } catch (const std::exception&) {
+      throw CLI::ValidationError(what, "not a number: '" + item + "'");
+    }
+    pos = end + 1;
+  }
+  if (out.empty()) throw CLI::ValidationError(what, "empty list");
+  return out;
+}
+
+struct Goal {
+  std::string text;
+  double value;
+  double limit;
+  bool at_most;
+  std::string unit;
+  int samples;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Accuracy of the stereo people detector in the simulator, beside PCL's people"};
+  std::string out_dir = "detection_accuracy_out";
+  std::string distances_s = "1,1.5,2,2.5,3,3.5,4";
+  std::string offsets_s = "-0.7,0,0.7";
+  int orientations = 8, shapes = 5, trials = 5, empty_frames = 200;
+  std::string matcher = "sgbm";
+  bool no_pcl = false, quick = false;
+  app.add_option("--out", out_dir, "directory for trials.csv, empty.csv and the PNG plots");
+  app.add_option("--distances", distances_s, "distances of the chest centre, m, comma-separated");
+  app.add_option("--offsets", offsets_s,
+                 "lateral offsets as fractions (-1..1) of the usable half-width of the view");
+  app.add_option("--orientations", orientations, "view angles over 360 degrees")
+      ->check(CLI::Range(1, 360));
+  app.add_option("--shapes", shapes, "body shapes used, 1..5")->check(CLI::Range(1, 5));
+  app.add_option("--trials", trials, "trials per shape and pose")->check(CLI::Range(1, 1000));
+  app.add_option("--empty-frames", empty_frames, "frames of empty rooms with furniture")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--matcher", matcher, "disparity configuration (see lineup_bench_detection_speed)");
+  app.add_flag("--no-pcl", no_pcl, "skip PCL's people module");
+  app.add_flag("--quick", quick, "smoke run: a tiny grid");
+  CLI11_PARSE(app, argc, argv);
+  if (quick) {
+    distances_s = "2,3";
+    offsets_s = "0";
+    orientations = 4;
+    shapes = 2;
+    trials = 1;
+    empty_frames = 3;
+  }
+  std::vector<double> distances, offsets;
+  try {
+    distances = parse_list(distances_s, "--distances");
+    offsets = parse_list(offsets_s, "--offsets");
+  } catch (const CLI::Error& e) {
+    return app.exit(e);
+  }
+  pd::DetectorConfig config;
+  if (!det::apply_matcher_name(matcher, config.disparity)) {
+    std::fprintf(stderr, "--matcher: unknown configuration '%s'\n", matcher.c_str());
+    return 2;
+  }
+  std::filesystem::create_directories(out_dir);
+  cv::setNumThreads(1);
+
+  lr::StereoCameraConfig cam;
+  lr::StereoRenderer renderer{cam};
+  // The detector's tests' room: walls 8 m ahead and 4 m to the sides (beyond the 4 m range).
+  const lr::StaticScene room{lr::test::room_map(10.0, 8.0, -2.0, -4.0)};
+  pd::PeopleDetector detector(config);
+  det::PclPeopleDetector pcl(config);
+  const double tan_half_fov = (cam.width_px / 2.0) / cam.focal_px;
+
+  std::vector<Trial> all;
+  lr::StereoFrame frame;
+  bool broken = false;
+  std::uint64_t frame_seed = 1;
+  for (int shape = 0; shape < shapes; ++shape) {
+    for (int trial = 0; trial < trials; ++trial) {
+      for (double dist : distances) {
+        for (double off : offsets) {
+          for (int k = 0; k < orientations; ++k) {
+            Trial t;
+            t.shape = shape;
+            t.trial = trial;
+            t.distance_m = dist;
+            t.offset = off;
+            t.view_deg = 360.0 * k / orientations;
+            det::Rng rng(frame_seed * 7919 + 13);
+            const double usable = std::max(0.0, dist * tan_half_fov - 0.3);
+            t.lateral_m = off * usable;
+            Person p;
+            p.id = 1;
+            p.body = det::body_of(shape, static_cast<std::uint32_t>(1000 * trial + 37 * k + 5));
+            // Camera x right = world -y (robot at the origin facing +x).
+            p.pose.x_m = dist + rng.uniform(-0.02, 0.02);
+            p.pose.y_m = -t.lateral_m + rng.uniform(-0.02, 0.02);
+            const double to_camera = std::atan2(-p.pose.y_m, -p.pose.x_m);
+            p.pose.theta_rad = to_camera + t.view_deg / kDeg + rng.uniform(-3.0, 3.0) / kDeg;
+            const Person people[] = {p};
+            renderer.render(room, people, Pose2{0.0, 0.0, 0.0}, lr::HeadState{0.0, 0.0},
+                            frame_seed++, frame);
+            t.truth = det::truth_of(p, frame, 0.0);
+            t.in_view = !touches_border(frame, p.id);
+            const det::FrameInput in = det::input_of(frame, 0.0);
+            double c0 = det::thread_cpu_ms();
+            const pd::DisparityImage disp = detector.compute_disparity(in.left, in.right);
+            t.cpu_disparity_ms = det::thread_cpu_ms() - c0;
+            c0 = det::thread_cpu_ms();
+            const pd::DetectionResult res = detector.detect(disp, in.geometry, in.level);
+            t.cpu_ours_ms = det::thread_cpu_ms() - c0;
+            if (res.status != pd::Status::kOk) broken = true;
+            t.detections = static_cast<int>(res.people.size());
+            const int i = det::nearest(res.people, t.truth, 0.3);
+            t.false_persons = t.detections - (i >= 0 ? 1 : 0);
+            if (i >= 0) {
+              t.detected = true;
+              t.d = res.people[static_cast<std::size_t>(i)];
+              t.depth_err_m = t.d.z_m - t.truth.z_m;
+              t.horiz_err_m = t.d.x_m - t.truth.x_m;
+              t.pos_err_m = std::hypot(t.depth_err_m, t.horiz_err_m);
+              t.orient_err_deg = det::angle_error(t.d.orientation_rad, t.truth.orientation_rad) * kDeg;
+              t.facing_right = t.d.facing != pd::Facing::kUnknown &&
+                               (t.d.facing == pd::Facing::kFront) == t.truth.front;
+              for (double v : {t.d.x_m, t.d.z_m, t.d.orientation_rad, t.d.confidence}) {
+                if (!std::isfinite(v)) broken = true;
+              }
+            }
+            if (!no_pcl) {
+              const det::PclResult pr = pcl.detect(disp, in.geometry, in.level);
+              t.cpu_pcl_ms = pr.cpu_ms;
+              const int j = det::nearest(pr.people, t.truth, 0.3);
+              t.pcl_false = static_cast<int>(pr.people.size()) - (j >= 0 ? 1 : 0);
+              if (j >= 0) {
+                t.pcl_detected = true;
+                t.pcl_x_m = pr.people[static_cast<std::size_t>(j)].x_m;
+                t.pcl_z_m = pr.people[static_cast<std::size_t>(j)].z_m;
+                t.pcl_err_m = std::hypot(t.pcl_x_m - t.truth.x_m, t.pcl_z_m - t.truth.z_m);
+              }
+            }
+            all.push_back(t);
+          }
+        }
+      }
+    }
+    std::fprintf(stderr, "shape %d/%d done (%zu trials)\n", shape + 1, shapes, all.size());
+  }
+
+  // Empty rooms with furniture.
+  int empty_false = 0, empty_pcl_false = 0;
+  {
+    std::ofstream csv(out_dir + "/empty.csv");
+    csv << "frame,boxes,detections,pcl_detections\n";
+    det::Rng rng(424242);
+    for (int i = 0; i < empty_frames; ++i) {
+      Pose2 robot;
+      const lr::StaticScene scene = empty_scene(rng, robot);
+      renderer.render(scene, {}, robot, lr::HeadState{0.0, 0.0}, frame_seed++, frame);
+      const det::FrameInput in = det::input_of(frame, 0.0);
+      const pd::DisparityImage disp = detector.compute_disparity(in.left, in.right);
+      const pd::DetectionResult res = detector.detect(disp, in.geometry, in.level);
+      int pcl_n = 0;
+      if (!no_pcl) pcl_n = static_cast<int>(pcl.detect(disp, in.geometry, in.level).people.size());
+      empty_false += static_cast<int>(res.people.size());
+      empty_pcl_false += pcl_n;
+      csv << i << ',' << scene.boxes().size() << ',' << res.people.size() << ',' << pcl_n << '\n';
+    }
+  }
+
+  // The CSV of every trial.
+  {
+    std::ofstream csv(out_dir + "/trials.csv");
+    csv << "shape,shape_name,trial,distance_m,offset,lateral_m,view_deg,truth_x_m,truth_z_m,"
+           "truth_orientation_deg,truth_view_cos,in_view,detected,detections,false_persons,det_x_m,"
+           "det_z_m,depth_err_m,horiz_err_m,pos_err_m,orient_err_deg,facing,truth_facing,"
+           "facing_right,confidence,pcl_detected,pcl_x_m,pcl_z_m,pcl_err_m,pcl_false,"
+           "cpu_disparity_ms,cpu_ours_ms,cpu_pcl_ms\n";
+    for (const Trial& t : all) {
+      csv << t.shape << ',' << det::kShapes[static_cast<std::size_t>(t.shape)].name << ','
+          << t.trial << ',' << t.distance_m << ',' << t.offset << ',' << t.lateral_m << ','
+          << t.view_deg << ',' << t.truth.x_m << ',' << t.truth.z_m << ','
+          << t.truth.orientation_rad * kDeg << ',' << t.truth.view_cos << ',' << t.in_view << ','
+          << t.detected << ',' << t.detections << ',' << t.false_persons << ',' << t.d.x_m << ','
+          << t.d.z_m << ',' << t.depth_err_m << ',' << t.horiz_err_m << ',' << t.pos_err_m << ','
+          << t.orient_err_deg << ',' << (t.detected ? facing_name(t.d.facing) : "") << ','
+          << (t.truth.front ? "front" : "back") << ',' << t.facing_right << ','
+          << t.d.confidence << ',' << t.pcl_detected << ',' << t.pcl_x_m << ',' << t.pcl_z_m
+          << ',' << t.pcl_err_m << ',' << t.pcl_false << ',' << t.cpu_disparity_ms << ','
+          << t.cpu_ours_ms << ',' << t.cpu_pcl_ms << '\n';
+    }
+  }
+
+  // Plots: errors against distance, offset and view angle.
+  auto panels_by = [&](auto key) {
+    std::map<double, std::vector<double>> depth, horiz, orient;
+    for (const Trial& t : all) {
+      if (!t.detected || !t.in_view) continue;
+      depth[key(t)].push_back(100.0 * t.depth_err_m);
+      horiz[key(t)].push_back(100.0 * t.horiz_err_m);
+      orient[key(t)].push_back(t.orient_err_deg);
+    }
+    auto series = [](const std::map<double, std::vector<double>>& m) {
+      det::PlotSeries s;
+      for (const auto& [x, ys] : m) {
+        s.x.push_back(x);
+        s.ys.push_back(ys);
+      }
+      return s;
+    };
+    return std::vector<det::PlotPanel>{
+        {"depth error (detected - true)", "cm", series(depth), 3.0, true},
+        {"horizontal error (detected - true)", "cm", series(horiz), 2.0, true},
+        {"orientation error |detected - true|", "deg", series(orient), 10.0, false}};
+  };
+  try {
+    det::write_plot(out_dir + "/error_vs_distance.png", "distance of the chest centre (m)",
+                    panels_by([](const Trial& t) { return t.distance_m; }));
+    det::write_plot(out_dir + "/error_vs_offset.png", "lateral offset (m, + = right in the image)",
+                    panels_by([](const Trial& t) { return std::round(t.truth.x_m * 10.0) / 10.0; }));
+    det::write_plot(out_dir + "/error_vs_view.png", "view angle (deg, 0 = facing the camera, 180 = back)",
+                    panels_by([](const Trial& t) { return t.view_deg; }));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+
+  // Goals.
+  std::vector<double> depth3, horiz, orient, orient_back, pos, pcl_pos, ours_ms, pcl_ms;
+  int in_view = 0, detected = 0, pcl_detected = 0, fb = 0, fb_right = 0, clipped = 0,
+      clipped_detected = 0, grid_false = 0, grid_pcl_false = 0;
+  for (const Trial& t : all) {
+    ours_ms.push_back(t.cpu_ours_ms);
+    pcl_ms.push_back(t.cpu_pcl_ms);
+    grid_false += t.false_persons;
+    grid_pcl_false += t.pcl_false;
+    if (!t.in_view) {
+      ++clipped;
+      clipped_detected += t.detected;
+      continue;
+    }
+    ++in_view;
+    if (t.pcl_detected) {
+      ++pcl_detected;
+      pcl_pos.push_back(t.pcl_err_m);
+    }
+    if (!t.detected) continue;
+    ++detected;
+    pos.push_back(t.pos_err_m);
+    if (t.distance_m <= 3.0 + 1e-9) depth3.push_back(std::abs(t.depth_err_m));
+    horiz.push_back(std::abs(t.horiz_err_m));
+    orient.push_back(t.orient_err_deg);
+    if (t.truth.view_cos <= -0.7) orient_back.push_back(t.orient_err_deg);
+    if (std::abs(t.truth.view_cos) >= 0.7) {
+      ++fb;
+      fb_right += t.facing_right;
+    }
+  }
+  const double rate = in_view > 0 ? 100.0 * detected / in_view : 0.0;
+  const double fb_pct = fb > 0 ? 100.0 * fb_right / fb : 0.0;
+  const double fp100 = empty_frames > 0 ? 100.0 * empty_false / empty_frames : 0.0;
+  std::printf("detection accuracy: %zu trials (%d shapes x %d trials x %zu distances x %zu offsets "
+              "x %d views), matcher %s; %d fully in view, %d clipped by the image border "
+              "(%d of those detected); %d empty frames\n",
+              all.size(), shapes, trials, distances.size(), offsets.size(), orientations,
+              matcher.c_str(), in_view, clipped, clipped_detected, empty_frames);
+  const std::vector<Goal> goals = {
+      {"median depth error up to 3 m", 100.0 * det::median(depth3), 3.0, true, "cm",
+       static_cast<int>(depth3.size())},
+      {"median horizontal error", 100.0 * det::median(horiz), 2.0, true, "cm",
+       static_cast<int>(horiz.size())},
+      {"median orientation error, all views", det::median(orient), 10.0, true, "deg",
+       static_cast<int>(orient.size())},
+      {"median orientation error, back views", det::median(orient_back), 20.0, true, "deg",
+       static_cast<int>(orient_back.size())},
+      {"front and back told apart", fb_pct, 95.0, false, "%", fb},
+      {"unoccluded people within 4 m detected", rate, 98.0, false, "%", in_view},
+      {"false persons per 100 frames of walls and furniture", fp100, 1.0, true, "", empty_frames},
+  };
+  for (const Goal& g : goals) {
+    const bool met = std::isfinite(g.value) && (g.at_most ? g.value <= g.limit : g.value >= g.limit);
+    std::printf("  GOAL %-52s %7.2f %-3s (goal %s %g, n = %d)  %s\n", g.text.c_str(), g.value,
+                g.unit.c_str(), g.at_most ? "<=" : ">=", g.limit, g.samples,
+                met ? "MET" : "NOT MET");
+  }
+  std::printf("  also: false persons in the %zu people frames: %d; mean |depth error| up to 3 m "
+              "%.2f cm; p90 position error %.2f cm\n",
+              all.size(), grid_false, 100.0 * det::mean(depth3), 100.0 * det::quantile(pos, 0.9));
+  if (!no_pcl) {
+    const double pcl_rate = in_view > 0 ? 100.0 * pcl_detected / in_view : 0.0;
+    std::printf("PCL people (HeadBasedSubclustering) on the same clouds, vs ours:\n");
+    std::printf("  detection rate      ours %6.2f %%  PCL %6.2f %%  ratio ours/PCL %.3f\n", rate,
+                pcl_rate, pcl_rate > 0 ? rate / pcl_rate : 0.0);
+    std::printf("  median position err ours %6.2f cm PCL %6.2f cm ratio PCL/ours %.2f\n",
+                100.0 * det::median(pos), 100.0 * det::median(pcl_pos),
+                det::median(pcl_pos) / det::median(pos));
+    std::printf("  time after disparity ours %5.2f ms PCL %5.2f ms ratio PCL/ours %.2f "
+                "(median thread CPU)\n",
+                det::median(ours_ms), det::median(pcl_ms), det::median(pcl_ms) / det::median(ours_ms));
+    std::printf("  false persons: empty frames ours %d PCL %d; people frames ours %d PCL %d\n",
+                empty_false, empty_pcl_false, grid_false, grid_pcl_false);
+    std::printf("  orientation: ours median %.1f deg, PCL none\n", det::median(orient));
+  }
+  std::printf("wrote %s/trials.csv, empty.csv, error_vs_distance.png, error_vs_offset.png, "
+              "error_vs_view.png\n",
+              out_dir.c_str());
+  if (detected == 0 || broken) {
+    std::printf("BENCHMARK BROKEN: nobody detected, a NaN, or a bad status\n");
+    return 1;
+  }
+  return 0;
+}
