@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "blur.hpp"
 #include "disparity.hpp"
 
 namespace lineup::people_detection {
@@ -25,9 +26,11 @@ void require(bool ok, const char* field, const char* expected) {
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
-struct Point2 {
-  double x = 0.0;  // level frame x
-  double z = 0.0;  // level frame z (forward)
+// A slice point with the weight of its votes (1 for a cell of the distance map).
+struct WPoint {
+  double x = 0.0;
+  double z = 0.0;
+  float weight = 1.0f;
 };
 
 // One Hough fit: centre, orientation of the major axis and normalised score.
@@ -39,35 +42,6 @@ struct HoughFit {
   double score = 0.0;
 };
 
-// Separable Gaussian blur of a w x h float plane, in place (tmp is scratch).
-void blur(std::vector<float>& plane, std::vector<float>& tmp, int w, int h,
-          const std::vector<float>& kernel) {
-  const int r = static_cast<int>(kernel.size() / 2);
-  tmp.assign(plane.size(), 0.0f);
-  for (int y = 0; y < h; ++y) {
-    const float* in = plane.data() + static_cast<std::size_t>(y) * w;
-    float* out = tmp.data() + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      const float v = in[x];
-      if (v == 0.0f) continue;
-      const int k0 = std::max(-r, -x);
-      const int k1 = std::min(r, w - 1 - x);
-      for (int k = k0; k <= k1; ++k) out[x + k] += v * kernel[static_cast<std::size_t>(k + r)];
-    }
-  }
-  std::fill(plane.begin(), plane.end(), 0.0f);
-  for (int y = 0; y < h; ++y) {
-    const float* in = tmp.data() + static_cast<std::size_t>(y) * w;
-    const int k0 = std::max(-r, -y);
-    const int k1 = std::min(r, h - 1 - y);
-    for (int k = k0; k <= k1; ++k) {
-      float* out = plane.data() + static_cast<std::size_t>(y + k) * w;
-      const float kk = kernel[static_cast<std::size_t>(k + r)];
-      for (int x = 0; x < w; ++x) out[x] += in[x] * kk;
-    }
-  }
-}
-
 // Parabolic sub-step of a peak from its two neighbours, in [-0.5, 0.5].
 double peak_offset(double lo, double mid, double hi) {
   const double den = lo - 2.0 * mid + hi;
@@ -75,94 +49,214 @@ double peak_offset(double lo, double mid, double hi) {
   return std::clamp(0.5 * (lo - hi) / den, -0.5, 0.5);
 }
 
-// The paper's modified Hough transform for an ellipse of fixed semi-axes a >= b (a circle when
-// a == b and planes == 1). Each data point p votes, in every orientation plane, for the centres
-// c = p - e(phi) of the ellipses through it, but only along the arc of those ellipses that the
-// camera at the origin can see at p (outward normal towards the camera: n(phi) . p < 0), so the
-// body always lies behind the data. Votes are weighted by arc length and the planes blurred by a
-// Gaussian of sigma (the widened rims, heaviest at their centre line).
-HoughFit hough_fit(const std::vector<Point2>& pts, double a, double b, int planes, double cell,
-                   double sigma, std::vector<float>& acc, std::vector<float>& tmp,
-                   std::vector<float>& kernel) {
+// The rim of an ellipse of fixed semi-axes a >= b (a circle when a == b and planes == 1),
+// sampled every ~cell along its perimeter, in each orientation plane: precomputed once per
+// config, since it does not depend on the data.
+struct HoughModel {
+  double a = 0.0, b = 0.0, cell = 0.0, sigma = 0.0, sigma_cells = 0.0, margin = 0.0;
+  int planes = 1;
+  int n_phi = 0;
+  // Per plane, per rim sample: the rim point e (cells), the outward normal n (unscaled) and
+  // the vote weight (arc length in cells). Plane k's samples start at k * n_phi.
+  std::vector<float> ex, ez, nx, nz, weight;
+  std::vector<float> kernel;         // normalised Gaussian of sigma_cells
+  std::vector<float> coarse_kernel;  // the same on a grid of 2 x 2 cells
+
+  HoughModel() = default;
+  HoughModel(double a_m, double b_m, int n_planes, double cell_m, double sigma_m)
+      : a(a_m), b(b_m), cell(cell_m), sigma(sigma_m), planes(n_planes) {
+    sigma_cells = sigma / cell;
+    margin = a + 3.0 * sigma + 2.0 * cell;
+    const int kr = std::max(1, static_cast<int>(std::ceil(3.0 * sigma_cells)));
+    kernel.resize(static_cast<std::size_t>(2 * kr + 1));
+    for (int k = -kr; k <= kr; ++k) {
+      kernel[static_cast<std::size_t>(k + kr)] =
+          static_cast<float>(std::exp(-0.5 * k * k / (sigma_cells * sigma_cells)));
+    }
+    const float ksum = std::accumulate(kernel.begin(), kernel.end(), 0.0f);
+    for (auto& k : kernel) k /= ksum;
+    const double sc = 0.5 * sigma_cells;
+    const int kc = std::max(1, static_cast<int>(std::ceil(3.0 * sc)));
+    coarse_kernel.resize(static_cast<std::size_t>(2 * kc + 1));
+    for (int k = -kc; k <= kc; ++k) {
+      coarse_kernel[static_cast<std::size_t>(k + kc)] =
+          static_cast<float>(std::exp(-0.5 * k * k / (sc * sc)));
+    }
+    // Samples along the rim every ~cell (the blur of sigma >= cell closes the gaps).
+    const double perimeter = kPi * (3.0 * (a + b) - std::sqrt((3.0 * a + b) * (a + 3.0 * b)));
+    n_phi = std::max(32, static_cast<int>(std::ceil(perimeter / cell)));
+    const double dphi = 2.0 * kPi / n_phi;
+    const std::size_t n = static_cast<std::size_t>(planes) * static_cast<std::size_t>(n_phi);
+    ex.resize(n);
+    ez.resize(n);
+    nx.resize(n);
+    nz.resize(n);
+    weight.resize(n);
+    for (int k = 0; k < planes; ++k) {
+      const double theta = k * kPi / planes;
+      const double ux = std::cos(theta), uz = std::sin(theta);  // major axis
+      const double vx = -uz, vz = ux;                           // minor axis
+      for (int i = 0; i < n_phi; ++i) {
+        const double phi = i * dphi;
+        const double c = std::cos(phi), s = std::sin(phi);
+        const std::size_t j = static_cast<std::size_t>(k) * static_cast<std::size_t>(n_phi) +
+                              static_cast<std::size_t>(i);
+        ex[j] = static_cast<float>((a * c * ux + b * s * vx) / cell);
+        ez[j] = static_cast<float>((a * c * uz + b * s * vz) / cell);
+        nx[j] = static_cast<float>(c / a * ux + s / b * vx);
+        nz[j] = static_cast<float>(c / a * uz + s / b * vz);
+        const double tx = -a * s * ux + b * c * vx;  // de/dphi
+        const double tz = -a * s * uz + b * c * vz;
+        weight[j] = static_cast<float>(std::hypot(tx, tz) * dphi / cell);
+      }
+    }
+  }
+};
+
+// Scratch of the Hough fits, kept between frames.
+struct HoughScratch {
+  std::vector<float> votes, coarse, coarse_blurred, best;
+  std::vector<float> gx, gz, px, pz, pw;
+};
+
+// The votes of a w x h plane blurred by the separable kernel, at one cell (zero outside).
+double blurred_at(const std::vector<float>& votes, int w, int h, const std::vector<float>& kernel,
+                  int x, int z) {
+  const int r = static_cast<int>(kernel.size() / 2);
+  const int x0 = std::max(0, x - r), x1 = std::min(w - 1, x + r);
+  const int z0 = std::max(0, z - r), z1 = std::min(h - 1, z + r);
+  double sum = 0.0;
+  for (int zz = z0; zz <= z1; ++zz) {
+    const float* row = votes.data() + static_cast<std::size_t>(zz) * static_cast<std::size_t>(w);
+    float line = 0.0f;
+    for (int xx = x0; xx <= x1; ++xx) line += row[xx] * kernel[static_cast<std::size_t>(xx - x + r)];
+    sum += static_cast<double>(line) * kernel[static_cast<std::size_t>(zz - z + r)];
+  }
+  return sum;
+}
+
+// The paper's modified Hough transform. Each data point p votes, in every orientation plane, for
+// the centres c = p - e(phi) of the ellipses through it, but only along the arc of those ellipses
+// that the camera at the origin can see at p (outward normal towards the camera: n(phi) . p < 0),
+// so the body always lies behind the data. Votes are weighted by arc length (and by the point's
+// weight) and each plane is blurred by a Gaussian of sigma (the widened rims, heaviest at their
+// centre line).
+HoughFit hough_fit(const std::vector<WPoint>& pts, const HoughModel& m, HoughScratch& s) {
   HoughFit fit;
   if (pts.empty()) return fit;
+  const double cell = m.cell;
   double min_x = pts[0].x, max_x = pts[0].x, min_z = pts[0].z, max_z = pts[0].z;
+  double total_weight = 0.0;
   for (const auto& p : pts) {
     min_x = std::min(min_x, p.x);
     max_x = std::max(max_x, p.x);
     min_z = std::min(min_z, p.z);
     max_z = std::max(max_z, p.z);
+    total_weight += p.weight;
   }
-  const double margin = a + 3.0 * sigma + 2.0 * cell;
-  const double x0 = min_x - margin;
-  const double z0 = min_z - margin;
-  const int w = static_cast<int>(std::ceil((max_x - min_x + 2.0 * margin) / cell)) + 1;
-  const int h = static_cast<int>(std::ceil((max_z - min_z + 2.0 * margin) / cell)) + 1;
+  const double x0 = min_x - m.margin;
+  const double z0 = min_z - m.margin;
+  const int w = static_cast<int>(std::ceil((max_x - min_x + 2.0 * m.margin) / cell)) + 1;
+  const int h = static_cast<int>(std::ceil((max_z - min_z + 2.0 * m.margin) / cell)) + 1;
   const std::size_t plane_size = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  acc.assign(plane_size * static_cast<std::size_t>(planes), 0.0f);
+  s.votes.resize(plane_size);
+  s.best.resize(plane_size);
 
-  const double sigma_cells = sigma / cell;
-  const int kr = std::max(1, static_cast<int>(std::ceil(3.0 * sigma_cells)));
-  kernel.resize(static_cast<std::size_t>(2 * kr + 1));
-  for (int k = -kr; k <= kr; ++k) {
-    kernel[static_cast<std::size_t>(k + kr)] =
-        static_cast<float>(std::exp(-0.5 * k * k / (sigma_cells * sigma_cells)));
+  // Grid coordinates of the points, + 0.5 so that truncation rounds (they stay >= margin - a
+  // cells away from the border, so every vote lands inside the plane).
+  const std::size_t n = pts.size();
+  s.gx.resize(n);
+  s.gz.resize(n);
+  s.px.resize(n);
+  s.pz.resize(n);
+  s.pw.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.gx[i] = static_cast<float>((pts[i].x - x0) / cell + 0.5);
+    s.gz[i] = static_cast<float>((pts[i].z - z0) / cell + 0.5);
+    s.px[i] = static_cast<float>(pts[i].x);
+    s.pz[i] = static_cast<float>(pts[i].z);
+    s.pw[i] = pts[i].weight;
   }
-  const float ksum = std::accumulate(kernel.begin(), kernel.end(), 0.0f);
-  for (auto& k : kernel) k /= ksum;
 
-  // Samples along the rim every ~cell (the blur of sigma >= cell closes the gaps).
-  const double perimeter = kPi * (3.0 * (a + b) - std::sqrt((3.0 * a + b) * (a + 3.0 * b)));
-  const int n_phi = std::max(32, static_cast<int>(std::ceil(perimeter / cell)));
-  const double dphi = 2.0 * kPi / n_phi;
-
-  std::vector<float> peaks(static_cast<std::size_t>(planes), 0.0f);
-  std::vector<std::size_t> peak_at(static_cast<std::size_t>(planes), 0);
-  for (int k = 0; k < planes; ++k) {
-    const double theta = k * kPi / planes;
-    const double ux = std::cos(theta), uz = std::sin(theta);  // major axis
-    const double vx = -uz, vz = ux;                           // minor axis
-    float* plane = acc.data() + plane_size * static_cast<std::size_t>(k);
-    for (int i = 0; i < n_phi; ++i) {
-      const double phi = i * dphi;
-      const double c = std::cos(phi), s = std::sin(phi);
-      const double ex = a * c * ux + b * s * vx;
-      const double ez = a * c * uz + b * s * vz;
-      const double nx = c / a * ux + s / b * vx;
-      const double nz = c / a * uz + s / b * vz;
-      const double tx = -a * s * ux + b * c * vx;  // de/dphi
-      const double tz = -a * s * uz + b * c * vz;
-      const auto weight = static_cast<float>(std::hypot(tx, tz) * dphi / cell);
-      for (const auto& p : pts) {
-        if (nx * p.x + nz * p.z >= 0.0) continue;  // that rim point faces away from the camera
-        const int gx = static_cast<int>(std::lround((p.x - ex - x0) / cell));
-        const int gz = static_cast<int>(std::lround((p.z - ez - z0) / cell));
-        if (gx < 0 || gz < 0 || gx >= w || gz >= h) continue;
-        plane[static_cast<std::size_t>(gz) * w + gx] += weight;
+  // Per plane: the peak of the blurred votes, coarse to fine. The votes are summed into 2 x 2
+  // cells and blurred there (a quarter of the cells, half the kernel); from the coarse peak a
+  // hill climb on the exactly blurred 1-cell plane finds the peak cell.
+  const int wc = (w + 1) / 2, hc = (h + 1) / 2;
+  s.coarse.resize(static_cast<std::size_t>(wc) * static_cast<std::size_t>(hc));
+  s.coarse_blurred.resize(s.coarse.size());
+  auto exact = [&](const std::vector<float>& v, int x, int z) {
+    return blurred_at(v, w, h, m.kernel, x, z);
+  };
+  std::vector<float> peaks(static_cast<std::size_t>(m.planes), 0.0f);
+  int best = -1;
+  int best_x = 0, best_z = 0;
+  for (int k = 0; k < m.planes; ++k) {
+    std::fill(s.votes.begin(), s.votes.end(), 0.0f);
+    const std::size_t j0 = static_cast<std::size_t>(k) * static_cast<std::size_t>(m.n_phi);
+    for (int r = 0; r < m.n_phi; ++r) {
+      const std::size_t j = j0 + static_cast<std::size_t>(r);
+      const float ex = m.ex[j], ez = m.ez[j], nx = m.nx[j], nz = m.nz[j], wt = m.weight[j];
+      for (std::size_t i = 0; i < n; ++i) {
+        if (nx * s.px[i] + nz * s.pz[i] >= 0.0f) continue;  // that rim point faces away
+        const int gx = static_cast<int>(s.gx[i] - ex);
+        const int gz = static_cast<int>(s.gz[i] - ez);
+        s.votes[static_cast<std::size_t>(gz) * static_cast<std::size_t>(w) +
+                static_cast<std::size_t>(gx)] += wt * s.pw[i];
       }
     }
-    std::vector<float> view(plane, plane + plane_size);
-    blur(view, tmp, w, h, kernel);
-    std::copy(view.begin(), view.end(), plane);
-    const auto it = std::max_element(view.begin(), view.end());
-    peaks[static_cast<std::size_t>(k)] = *it;
-    peak_at[static_cast<std::size_t>(k)] = static_cast<std::size_t>(it - view.begin());
+    std::fill(s.coarse.begin(), s.coarse.end(), 0.0f);
+    for (int z = 0; z < h; ++z) {
+      const float* row = s.votes.data() + static_cast<std::size_t>(z) * static_cast<std::size_t>(w);
+      float* crow = s.coarse.data() + static_cast<std::size_t>(z / 2) * static_cast<std::size_t>(wc);
+      for (int x = 0; x < w; ++x) crow[x / 2] += row[x];
+    }
+    detail::blur_plane(s.coarse.data(), s.coarse_blurred.data(), wc, hc, m.coarse_kernel);
+    const auto it = std::max_element(s.coarse_blurred.begin(), s.coarse_blurred.end());
+    if (!(*it > 0.0f)) continue;
+    const auto at = static_cast<int>(it - s.coarse_blurred.begin());
+    int x = std::min(w - 1, 2 * (at % wc)), z = std::min(h - 1, 2 * (at / wc));
+    double v = exact(s.votes, x, z);
+    for (int step = 0; step < 2 * (w + h); ++step) {  // hill climb to a local maximum
+      int bx = x, bz = z;
+      double bv = v;
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, zz = z + dz;
+          if ((dx == 0 && dz == 0) || xx < 0 || zz < 0 || xx >= w || zz >= h) continue;
+          const double e = exact(s.votes, xx, zz);
+          if (e > bv) {
+            bv = e;
+            bx = xx;
+            bz = zz;
+          }
+        }
+      }
+      if (bx == x && bz == z) break;
+      x = bx;
+      z = bz;
+      v = bv;
+    }
+    peaks[static_cast<std::size_t>(k)] = static_cast<float>(v);
+    if (best < 0 || v > peaks[static_cast<std::size_t>(best)]) {
+      best = k;
+      best_x = x;
+      best_z = z;
+      std::swap(s.votes, s.best);
+      s.votes.resize(plane_size);
+    }
   }
-  const auto best_it = std::max_element(peaks.begin(), peaks.end());
-  const int best = static_cast<int>(best_it - peaks.begin());
-  const float peak = *best_it;
+  if (best < 0) return fit;
+  const float peak = peaks[static_cast<std::size_t>(best)];
   if (!(peak > 0.0f)) return fit;
-  const std::size_t at = peak_at[static_cast<std::size_t>(best)];
-  const int gx = static_cast<int>(at % static_cast<std::size_t>(w));
-  const int gz = static_cast<int>(at / static_cast<std::size_t>(w));
-  const float* plane = acc.data() + plane_size * static_cast<std::size_t>(best);
+  const int gx = best_x, gz = best_z;
   auto val = [&](int x, int z) {
     if (x < 0 || z < 0 || x >= w || z >= h) return 0.0;
-    return static_cast<double>(plane[static_cast<std::size_t>(z) * w + x]);
+    return exact(s.best, x, z);
   };
   const double dx = peak_offset(val(gx - 1, gz), peak, val(gx + 1, gz));
   const double dz = peak_offset(val(gx, gz - 1), peak, val(gx, gz + 1));
   double dk = 0.0;
+  const int planes = m.planes;
   if (planes >= 3) {
     const auto lo = peaks[static_cast<std::size_t>((best + planes - 1) % planes)];
     const auto hi = peaks[static_cast<std::size_t>((best + 1) % planes)];
@@ -177,7 +271,7 @@ HoughFit hough_fit(const std::vector<Point2>& pts, double a, double b, int plane
   fit.angle_rad = angle;
   // A curve of unit weight per cell, blurred, peaks at 1 / (sqrt(2 pi) sigma_cells): the score is
   // ~1 when every point lies on the best ellipse's visible rim.
-  fit.score = peak * std::sqrt(2.0 * kPi) * sigma_cells / static_cast<double>(pts.size());
+  fit.score = peak * std::sqrt(2.0 * kPi) * m.sigma_cells / total_weight;
   return fit;
 }
 
@@ -254,18 +348,36 @@ struct PeopleDetector::Impl {
   DetectorConfig config;
   detail::DisparityMatcher matcher;
   DisparityImage disparity;
-  // Distance map scratch.
-  std::vector<int> pixel_cell;
-  std::vector<float> pixel_depth;
+  HoughModel chest_model, head_model;
+  // Distance map scratch, all on the padded grid (see run()), kept between frames.
+  struct CellPoint {
+    int cell;
+    float depth;
+  };
+  std::vector<CellPoint> points;
+  std::vector<double> col_x;  // (u - cx) / f per image column
   std::vector<float> cell_min;
   std::vector<float> cell_sum;
   std::vector<int> cell_count;
+  std::vector<float> raw;
   std::vector<float> map;
-  std::vector<int> parent;
-  std::vector<int> label;
-  std::vector<float> acc, tmp, kernel;
+  std::vector<int> raw_lo, raw_hi, map_lo, map_hi;  // filled extent (ix) per row, lo > hi: none
+  std::vector<int> parent, phase1, size, label, root_cluster;
+  struct Row {
+    int min_ix = std::numeric_limits<int>::max();
+    int max_ix = -1;
+    int count = 0;
+  };
+  std::vector<Row> rows;  // per cluster and row: cluster * nh + ih
+  HoughScratch hough;
 
-  explicit Impl(DetectorConfig c) : config(std::move(c)), matcher(config.disparity) {}
+  explicit Impl(DetectorConfig c)
+      : config(std::move(c)),
+        matcher(config.disparity),
+        chest_model(config.chest_semi_major_m, config.chest_semi_minor_m,
+                    config.orientation_planes, config.cell_m, config.rim_sigma_m),
+        head_model(config.head_radius_m, config.head_radius_m, 1, config.cell_m,
+                   config.rim_sigma_m) {}
 
   void run(const DisparityImage& disp, const StereoGeometry& g, const CameraLevel& level,
            DetectionResult& result);
@@ -394,82 +506,114 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   const double cell = c.cell_m;
   const int nx = static_cast<int>(std::ceil(2.0 * c.max_lateral_m / cell));
   const int nh = static_cast<int>(std::ceil((c.max_height_m - c.min_height_m) / cell));
-  const std::size_t n_cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(nh);
+  // The grid is padded by pad cells of empty border on every side, so that neighbourhoods
+  // (smoothing: 1 cell, clustering: link / cell) need no bounds checks. Cell (ix, ih) is
+  // (ih + pad) * stride + ix + pad.
+  const int rad = std::max(1, static_cast<int>(std::floor(c.cluster_link_m / cell)));
+  const int pad = rad;
+  const int stride = nx + 2 * pad;
+  const std::size_t n_cells =
+      static_cast<std::size_t>(stride) * static_cast<std::size_t>(nh + 2 * pad);
+  auto idx = [&](int ix, int ih) { return (ih + pad) * stride + ix + pad; };
   auto x_of = [&](int ix) { return -c.max_lateral_m + (ix + 0.5) * cell; };
   auto h_of = [&](int ih) { return c.min_height_m + (ih + 0.5) * cell; };
+  const auto nhs = static_cast<std::size_t>(nh);
 
-  // 2. Distance map: cell (ix, ih) = ih * nx + ix holds a depth (0 = empty).
+  // 2. Distance map: each cell holds a depth (0 = empty).
   auto t = Clock::now();
-  const std::size_t n_px = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
-  pixel_cell.assign(n_px, -1);
-  pixel_depth.assign(n_px, 0.0f);
-  cell_min.assign(n_cells, std::numeric_limits<float>::infinity());
+  if (cell_min.size() != n_cells) {
+    cell_min.assign(n_cells, std::numeric_limits<float>::infinity());
+    cell_sum.assign(n_cells, 0.0f);
+    cell_count.assign(n_cells, 0);
+  }
+  raw.assign(n_cells, 0.0f);
+  raw_lo.assign(nhs, std::numeric_limits<int>::max());
+  raw_hi.assign(nhs, -1);
+  col_x.resize(static_cast<std::size_t>(W));
+  for (int u = 0; u < W; ++u) col_x[static_cast<std::size_t>(u)] = (u - cx) / f;
+  points.clear();
   for (int v = 0; v < H; ++v) {
+    // Level frame: y_L = z (y_v cos t + sin t), z_L = z (cos t - y_v sin t), y_v = (v - cy) / f.
+    const double yv = (v - cy) / f;
+    const double ay = yv * ct + st;
+    const double az = ct - yv * st;
+    const float* row = disp.disparity_px.data() + static_cast<std::size_t>(v) * W;
+    // min_depth_m <= z_L <= max_depth_m as a disparity range of this row, tested before the
+    // division (a little wider, for rounding: the exact test follows).
+    if (!(az > 0.0)) continue;
+    const auto d_lo = static_cast<float>(0.999 * fb * az / c.max_depth_m);
+    const auto d_hi = static_cast<float>(1.001 * fb * az / c.min_depth_m);
     for (int u = 0; u < W; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * W + u;
-      const float d = disp.disparity_px[i];
-      if (!(d > 0.0f) || !std::isfinite(d)) continue;
+      const float d = row[u];
+      if (!(d >= d_lo && d <= d_hi)) continue;  // also drops NaN, <= 0 and infinity
       const double z = fb / d;  // equation (1): y_i = b f / d
-      const double x = (u - cx) * z / f;
-      const double y = (v - cy) * z / f;
-      const double yl = y * ct + z * st;
-      const double zl = -y * st + z * ct;
-      const double hgt = level.height_m - yl;
-      if (zl < c.min_depth_m || zl > c.max_depth_m || hgt < c.min_height_m ||
-          hgt >= c.max_height_m || std::abs(x) >= c.max_lateral_m) {
-        continue;
-      }
+      const double zl = z * az;
+      if (zl < c.min_depth_m || zl > c.max_depth_m) continue;
+      const double hgt = level.height_m - z * ay;
+      if (hgt < c.min_height_m || hgt >= c.max_height_m) continue;
+      const double x = col_x[static_cast<std::size_t>(u)] * z;
+      if (std::abs(x) >= c.max_lateral_m) continue;
       const int ix = std::clamp(static_cast<int>((x + c.max_lateral_m) / cell), 0, nx - 1);
       const int ih = std::clamp(static_cast<int>((hgt - c.min_height_m) / cell), 0, nh - 1);
-      const int ci = ih * nx + ix;
-      pixel_cell[i] = ci;
-      pixel_depth[i] = static_cast<float>(zl);
+      const int ci = idx(ix, ih);
+      points.push_back({ci, static_cast<float>(zl)});
       auto& m = cell_min[static_cast<std::size_t>(ci)];
       m = std::min(m, static_cast<float>(zl));
+      auto& lo = raw_lo[static_cast<std::size_t>(ih)];
+      auto& hi = raw_hi[static_cast<std::size_t>(ih)];
+      lo = std::min(lo, ix);
+      hi = std::max(hi, ix);
     }
   }
-  cell_sum.assign(n_cells, 0.0f);
-  cell_count.assign(n_cells, 0);
-  for (std::size_t i = 0; i < n_px; ++i) {
-    const int ci = pixel_cell[i];
-    if (ci < 0) continue;
-    const auto cu = static_cast<std::size_t>(ci);
-    if (pixel_depth[i] - cell_min[cu] <= static_cast<float>(c.cell_merge_gap_m)) {
-      cell_sum[cu] += pixel_depth[i];
+  const auto merge_gap = static_cast<float>(c.cell_merge_gap_m);
+  for (const CellPoint& p : points) {
+    const auto cu = static_cast<std::size_t>(p.cell);
+    if (p.depth - cell_min[cu] <= merge_gap) {
+      cell_sum[cu] += p.depth;
       ++cell_count[cu];
     }
   }
-  std::vector<float>& raw = cell_min;  // reused: the raw map
-  for (std::size_t i = 0; i < n_cells; ++i) {
-    raw[i] = cell_count[i] > 0 ? cell_sum[i] / static_cast<float>(cell_count[i]) : 0.0f;
+  for (const CellPoint& p : points) {
+    const auto cu = static_cast<std::size_t>(p.cell);
+    if (cell_count[cu] > 0) {
+      raw[cu] = cell_sum[cu] / static_cast<float>(cell_count[cu]);
+      cell_sum[cu] = 0.0f;  // back to the empty state for the next frame
+      cell_count[cu] = 0;
+    }
+  }
+  for (const CellPoint& p : points) {
+    cell_min[static_cast<std::size_t>(p.cell)] = std::numeric_limits<float>::infinity();
   }
   result.timings.distance_map = Clock::now() - t;
 
-  // 3. Smoothing.
+  // 3. Smoothing, over the rows' filled extents widened by one cell.
   t = Clock::now();
   map.assign(n_cells, 0.0f);
+  map_lo.assign(nhs, std::numeric_limits<int>::max());
+  map_hi.assign(nhs, -1);
   const auto gap = static_cast<float>(c.smoothing_gap_m);
+  const int around[8] = {-stride - 1, -stride, -stride + 1, -1, 1, stride - 1, stride, stride + 1};
   int filled = 0;
   for (int ih = 0; ih < nh; ++ih) {
-    for (int ix = 0; ix < nx; ++ix) {
-      const std::size_t i = static_cast<std::size_t>(ih) * nx + ix;
-      const float centre = raw[i];
+    int lo = std::numeric_limits<int>::max(), hi = -1;
+    for (int jh = std::max(0, ih - 1); jh <= std::min(nh - 1, ih + 1); ++jh) {
+      lo = std::min(lo, raw_lo[static_cast<std::size_t>(jh)]);
+      hi = std::max(hi, raw_hi[static_cast<std::size_t>(jh)]);
+    }
+    if (hi < 0) continue;
+    lo = std::max(0, lo - 1);
+    hi = std::min(nx - 1, hi + 1);
+    const float* r = raw.data();
+    for (int ix = lo; ix <= hi; ++ix) {
+      const int i = idx(ix, ih);
+      const float centre = r[i];
       float nb[8];
       int n_nb = 0;
-      for (int dh = -1; dh <= 1; ++dh) {
-        const int jh = ih + dh;
-        if (jh < 0 || jh >= nh) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int jx = ix + dx;
-          if ((dx == 0 && dh == 0) || jx < 0 || jx >= nx) continue;
-          const float vj = raw[static_cast<std::size_t>(jh) * nx + jx];
-          if (vj > 0.0f) nb[n_nb++] = vj;
-        }
+      for (int k = 0; k < 8; ++k) {
+        const float vj = r[i + around[k]];
+        if (vj > 0.0f) nb[n_nb++] = vj;
       }
-      if (n_nb == 0) {
-        map[i] = 0.0f;  // an isolated point is noise
-        continue;
-      }
+      if (n_nb == 0) continue;  // an isolated point is noise (and an empty cell stays empty)
       // Reference: the cell itself, or for a hole the nearest neighbour (the front surface).
       const float ref = centre > 0.0f ? centre : *std::min_element(nb, nb + n_nb);
       float sum = 0.0f;
@@ -480,121 +624,133 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
           ++n;
         }
       }
+      float out;
       if (centre > 0.0f) {
-        map[i] = n > 0 ? sum / static_cast<float>(n) : centre;
+        out = n > 0 ? sum / static_cast<float>(n) : centre;
       } else {
-        map[i] = n >= c.fill_min_neighbours ? sum / static_cast<float>(n) : 0.0f;
+        out = n >= c.fill_min_neighbours ? sum / static_cast<float>(n) : 0.0f;
       }
-      if (map[i] > 0.0f) ++filled;
+      if (out > 0.0f) {
+        map[static_cast<std::size_t>(i)] = out;
+        ++filled;
+        map_lo[static_cast<std::size_t>(ih)] = std::min(map_lo[static_cast<std::size_t>(ih)], ix);
+        map_hi[static_cast<std::size_t>(ih)] = std::max(map_hi[static_cast<std::size_t>(ih)], ix);
+      }
     }
   }
   result.map_cells = filled;
   result.timings.smoothing = Clock::now() - t;
 
-  // 4. Clustering: union-find over cells within cluster_link_m in 3-D (a forward half of the
-  // neighbourhood of radius link / cell).
+  // 4. Clustering: union-find over cells within cluster_link_m in 3-D (the forward half of the
+  // neighbourhood of radius link / cell). First the 8-neighbours; then the longer links, checked
+  // only between cells the first pass left apart.
   t = Clock::now();
-  parent.resize(n_cells);
-  std::iota(parent.begin(), parent.end(), 0);
-  const int rad = std::max(1, static_cast<int>(std::floor(c.cluster_link_m / cell)));
+  if (parent.size() != n_cells) {
+    parent.assign(n_cells, 0);
+    phase1.assign(n_cells, 0);
+    size.assign(n_cells, 0);
+    label.assign(n_cells, -1);
+    root_cluster.assign(n_cells, -1);
+  }
   struct Offset {
-    int dx, dh;
-    double planar2;
+    int delta;
+    float planar2;
   };
-  std::vector<Offset> offsets;
+  std::vector<Offset> near_offsets, far_offsets;
   const double link2 = c.cluster_link_m * c.cluster_link_m;
   for (int dh = 0; dh <= rad; ++dh) {
     for (int dx = -rad; dx <= rad; ++dx) {
       if (dh == 0 && dx <= 0) continue;
       const double p2 = (dx * dx + dh * dh) * cell * cell;
-      if (p2 <= link2) offsets.push_back({dx, dh, p2});
+      if (p2 > link2) continue;
+      const Offset o{dh * stride + dx, static_cast<float>(p2)};
+      (std::abs(dx) <= 1 && dh <= 1 ? near_offsets : far_offsets).push_back(o);
     }
   }
-  for (int ih = 0; ih < nh; ++ih) {
-    for (int ix = 0; ix < nx; ++ix) {
-      const int i = ih * nx + ix;
-      const float zi = map[static_cast<std::size_t>(i)];
-      if (zi <= 0.0f) continue;
-      for (const auto& o : offsets) {
-        const int jx = ix + o.dx;
-        const int jh = ih + o.dh;
-        if (jx < 0 || jx >= nx || jh >= nh) continue;
-        const int j = jh * nx + jx;
-        const float zj = map[static_cast<std::size_t>(j)];
-        if (zj <= 0.0f) continue;
-        const double dz = zj - zi;
-        if (o.planar2 + dz * dz > link2) continue;
-        const int ri = find_root(parent, i);
-        const int rj = find_root(parent, j);
-        if (ri != rj) parent[static_cast<std::size_t>(std::max(ri, rj))] = std::min(ri, rj);
+  const auto link2f = static_cast<float>(link2);
+  auto for_filled = [&](auto&& fn) {
+    for (int ih = 0; ih < nh; ++ih) {
+      const int hi = map_hi[static_cast<std::size_t>(ih)];
+      for (int ix = map_lo[static_cast<std::size_t>(ih)]; ix <= hi; ++ix) {
+        const int i = idx(ix, ih);
+        if (map[static_cast<std::size_t>(i)] > 0.0f) fn(i, ix, ih);
       }
     }
-  }
-  // Sizes, then cluster indices for the big ones.
-  std::vector<int> size(n_cells, 0);
-  label.assign(n_cells, -1);
-  for (std::size_t i = 0; i < n_cells; ++i) {
-    if (map[i] > 0.0f) ++size[static_cast<std::size_t>(find_root(parent, static_cast<int>(i)))];
-  }
-  std::vector<int> root_to_cluster(n_cells, -1);
-  int n_clusters = 0;
-  for (std::size_t i = 0; i < n_cells; ++i) {
-    if (size[i] >= c.min_cluster_cells && parent[i] == static_cast<int>(i)) {
-      root_to_cluster[i] = n_clusters++;
-    }
-  }
-  // Per cluster and row: extent and count.
-  struct Row {
-    int min_ix = std::numeric_limits<int>::max();
-    int max_ix = -1;
-    int count = 0;
   };
-  std::vector<std::vector<Row>> rows(static_cast<std::size_t>(n_clusters),
-                                     std::vector<Row>(static_cast<std::size_t>(nh)));
-  std::vector<int> cells_of(static_cast<std::size_t>(n_clusters), 0);
-  for (int ih = 0; ih < nh; ++ih) {
-    for (int ix = 0; ix < nx; ++ix) {
-      const auto i = static_cast<std::size_t>(ih) * nx + ix;
-      if (map[i] <= 0.0f) continue;
-      const int k =
-          root_to_cluster[static_cast<std::size_t>(find_root(parent, static_cast<int>(i)))];
-      if (k < 0) continue;
-      label[i] = k;
-      Row& r = rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(ih)];
-      r.min_ix = std::min(r.min_ix, ix);
-      r.max_ix = std::max(r.max_ix, ix);
-      ++r.count;
-      ++cells_of[static_cast<std::size_t>(k)];
+  for_filled([&](int i, int, int) { parent[static_cast<std::size_t>(i)] = i; });
+  auto link = [&](int i, const std::vector<Offset>& offsets, bool check_phase1) {
+    const float zi = map[static_cast<std::size_t>(i)];
+    for (const auto& o : offsets) {
+      const int j = i + o.delta;
+      const float zj = map[static_cast<std::size_t>(j)];
+      if (zj <= 0.0f) continue;
+      if (check_phase1 && phase1[static_cast<std::size_t>(i)] == phase1[static_cast<std::size_t>(j)]) {
+        continue;  // already connected through the 8-neighbours
+      }
+      const float dz = zj - zi;
+      if (o.planar2 + dz * dz > link2f) continue;
+      const int ri = find_root(parent, i);
+      const int rj = find_root(parent, j);
+      if (ri != rj) parent[static_cast<std::size_t>(std::max(ri, rj))] = std::min(ri, rj);
     }
-  }
+  };
+  for_filled([&](int i, int, int) { link(i, near_offsets, false); });
+  for_filled([&](int i, int, int) { phase1[static_cast<std::size_t>(i)] = find_root(parent, i); });
+  if (!far_offsets.empty()) for_filled([&](int i, int, int) { link(i, far_offsets, true); });
+  // Sizes, then cluster indices for the big ones.
+  for_filled([&](int i, int, int) { size[static_cast<std::size_t>(i)] = 0; });
+  for_filled([&](int i, int, int) { ++size[static_cast<std::size_t>(find_root(parent, i))]; });
+  int n_clusters = 0;
+  for_filled([&](int i, int, int) {
+    if (parent[static_cast<std::size_t>(i)] == i) {
+      root_cluster[static_cast<std::size_t>(i)] =
+          size[static_cast<std::size_t>(i)] >= c.min_cluster_cells ? n_clusters++ : -1;
+    }
+  });
+  // Per cluster and row: extent and count.
+  rows.assign(static_cast<std::size_t>(n_clusters) * nhs, Row{});
+  std::vector<int> cells_of(static_cast<std::size_t>(n_clusters), 0);
+  for_filled([&](int i, int ix, int ih) {
+    const int k = root_cluster[static_cast<std::size_t>(find_root(parent, i))];
+    label[static_cast<std::size_t>(i)] = k;
+    if (k < 0) return;
+    Row& r = rows[static_cast<std::size_t>(k) * nhs + static_cast<std::size_t>(ih)];
+    r.min_ix = std::min(r.min_ix, ix);
+    r.max_ix = std::max(r.max_ix, ix);
+    ++r.count;
+    ++cells_of[static_cast<std::size_t>(k)];
+  });
   result.clusters = n_clusters;
   result.timings.clustering = Clock::now() - t;
 
   // 5. Body levels per cluster, 6. Hough fits, 7. orientation.
   std::chrono::nanoseconds levels_time{0};
   std::chrono::nanoseconds hough_time{0};
+  auto row_of = [&](int k, int ih) -> const Row& {
+    return rows[static_cast<std::size_t>(k) * nhs + static_cast<std::size_t>(ih)];
+  };
+  // The cluster's cells within slice_half_height_m of a level.
   auto slice = [&](int k, double level_h) {
-    std::vector<Point2> pts;
+    std::vector<WPoint> pts;
     const int ih0 = std::max(0, static_cast<int>(std::floor(
                                     (level_h - c.slice_half_height_m - c.min_height_m) / cell)));
     const int ih1 = std::min(nh - 1, static_cast<int>(std::floor(
                                          (level_h + c.slice_half_height_m - c.min_height_m) / cell)));
     for (int ih = ih0; ih <= ih1; ++ih) {
-      const Row& r = rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(ih)];
+      const Row& r = row_of(k, ih);
       if (r.count == 0) continue;
       for (int ix = r.min_ix; ix <= r.max_ix; ++ix) {
-        const auto i = static_cast<std::size_t>(ih) * nx + ix;
-        if (label[i] == k) pts.push_back({x_of(ix), map[i]});
+        const auto i = static_cast<std::size_t>(idx(ix, ih));
+        if (map[i] > 0.0f && label[i] == k) pts.push_back({x_of(ix), map[i], 1.0f});
       }
     }
     return pts;
   };
   for (int k = 0; k < n_clusters; ++k) {
     t = Clock::now();
-    const auto& cr = rows[static_cast<std::size_t>(k)];
     int top = -1;
     for (int ih = nh - 1; ih >= 0; --ih) {
-      if (cr[static_cast<std::size_t>(ih)].count > 0) {
+      if (row_of(k, ih).count > 0) {
         top = ih;
         break;
       }
@@ -610,7 +766,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const int from = top - static_cast<int>(std::lround(c.neck_search_from_m / cell));
     const int to = std::max(1, top - static_cast<int>(std::lround(c.neck_search_to_m / cell)));
     auto width = [&](int ih) {
-      const Row& r = cr[static_cast<std::size_t>(ih)];
+      const Row& r = row_of(k, ih);
       return r.count >= 2 ? static_cast<double>(r.max_ix - r.min_ix + 1)
                           : std::numeric_limits<double>::infinity();
     };
@@ -631,8 +787,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const double neck_h = h_of(neck);
     const double nose_h = 0.5 * (top_h + neck_h);
     const double chest_h = neck_h - c.chest_below_neck_m;
-    std::vector<Point2> chest_pts = slice(k, chest_h);
-    std::vector<Point2> head_pts = slice(k, nose_h);
+    const std::vector<WPoint> chest_pts = slice(k, chest_h);
+    const std::vector<WPoint> head_pts = slice(k, nose_h);
     levels_time += Clock::now() - t;
     if (static_cast<int>(chest_pts.size()) < c.min_slice_points) continue;
     double sx0 = chest_pts[0].x, sx1 = chest_pts[0].x;
@@ -643,13 +799,10 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     if (sx1 - sx0 > c.max_slice_width_m) continue;
 
     t = Clock::now();
-    const HoughFit chest =
-        hough_fit(chest_pts, c.chest_semi_major_m, c.chest_semi_minor_m, c.orientation_planes,
-                  cell, c.rim_sigma_m, acc, tmp, kernel);
+    const HoughFit chest = hough_fit(chest_pts, chest_model, hough);
     HoughFit head;
     if (static_cast<int>(head_pts.size()) >= c.min_head_points) {
-      head = hough_fit(head_pts, c.head_radius_m, c.head_radius_m, 1, cell, c.rim_sigma_m, acc,
-                       tmp, kernel);
+      head = hough_fit(head_pts, head_model, hough);
     }
     hough_time += Clock::now() - t;
     if (!chest.ok || !(chest.score >= c.min_chest_score)) continue;
