@@ -193,22 +193,35 @@ HoughFit hough_fit(const std::vector<WPoint>& pts, const HoughModel& m, HoughScr
   for (int k = 0; k < m.planes; ++k) {
     std::fill(s.votes.begin(), s.votes.end(), 0.0f);
     const std::size_t j0 = static_cast<std::size_t>(k) * static_cast<std::size_t>(m.n_phi);
-    for (int r = 0; r < m.n_phi; ++r) {
-      const std::size_t j = j0 + static_cast<std::size_t>(r);
-      const float ex = m.ex[j], ez = m.ez[j], nx = m.nx[j], nz = m.nz[j], wt = m.weight[j];
-      for (std::size_t i = 0; i < n; ++i) {
-        if (nx * s.px[i] + nz * s.pz[i] >= 0.0f) continue;  // that rim point faces away
-        const int gx = static_cast<int>(s.gx[i] - ex);
-        const int gz = static_cast<int>(s.gz[i] - ez);
+    // n(phi) . p = A cos phi + B sin phi = R cos(phi - phi0): the rim point at phi faces the
+    // camera (n . p < 0) on the half of the rim phi0 + pi/2 < phi < phi0 + 3 pi / 2, a run of
+    // samples; only the samples at its ends need the test itself.
+    const double theta = k * kPi / m.planes;
+    const double ux = std::cos(theta), uz = std::sin(theta);
+    const double dphi = 2.0 * kPi / m.n_phi;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double A = (ux * s.px[i] + uz * s.pz[i]) / m.a;
+      const double B = (-uz * s.px[i] + ux * s.pz[i]) / m.b;
+      const double phi0 = std::atan2(B, A);
+      const int first = static_cast<int>(std::floor((phi0 + 0.5 * kPi) / dphi));
+      const int count = m.n_phi / 2 + 2;
+      const float pgx = s.gx[i], pgz = s.gz[i], pw = s.pw[i], px = s.px[i], pz = s.pz[i];
+      int r = ((first % m.n_phi) + m.n_phi) % m.n_phi;
+      for (int q = 0; q <= count; ++q, r = r + 1 == m.n_phi ? 0 : r + 1) {
+        const std::size_t j = j0 + static_cast<std::size_t>(r);
+        if ((q <= 1 || q >= count - 2) && m.nx[j] * px + m.nz[j] * pz >= 0.0f) continue;
+        const int gx = static_cast<int>(pgx - m.ex[j]);
+        const int gz = static_cast<int>(pgz - m.ez[j]);
         s.votes[static_cast<std::size_t>(gz) * static_cast<std::size_t>(w) +
-                static_cast<std::size_t>(gx)] += wt * s.pw[i];
+                static_cast<std::size_t>(gx)] += m.weight[j] * pw;
       }
     }
     std::fill(s.coarse.begin(), s.coarse.end(), 0.0f);
     for (int z = 0; z < h; ++z) {
       const float* row = s.votes.data() + static_cast<std::size_t>(z) * static_cast<std::size_t>(w);
       float* crow = s.coarse.data() + static_cast<std::size_t>(z / 2) * static_cast<std::size_t>(wc);
-      for (int x = 0; x < w; ++x) crow[x / 2] += row[x];
+      for (int x2 = 0; x2 < w / 2; ++x2) crow[x2] += row[2 * x2] + row[2 * x2 + 1];
+      if (w % 2 == 1) crow[w / 2] += row[w - 1];
     }
     detail::blur_plane(s.coarse.data(), s.coarse_blurred.data(), wc, hc, m.coarse_kernel);
     const auto it = std::max_element(s.coarse_blurred.begin(), s.coarse_blurred.end());
@@ -538,11 +551,24 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const double ay = yv * ct + st;
     const double az = ct - yv * st;
     const float* row = disp.disparity_px.data() + static_cast<std::size_t>(v) * W;
-    // min_depth_m <= z_L <= max_depth_m as a disparity range of this row, tested before the
-    // division (a little wider, for rounding: the exact test follows).
+    // min_depth_m <= z_L <= max_depth_m and the height limits (h - z a_y in [min_height_m,
+    // max_height_m)) as a disparity window of this row, tested before the division (a little
+    // wider, for rounding: the exact tests follow).
     if (!(az > 0.0)) continue;
-    const auto d_lo = static_cast<float>(0.999 * fb * az / c.max_depth_m);
-    const auto d_hi = static_cast<float>(1.001 * fb * az / c.min_depth_m);
+    double dl = fb * az / c.max_depth_m;
+    double dh = fb * az / c.min_depth_m;
+    const double below = level.height_m - c.min_height_m;  // z a_y <= below
+    const double above = c.max_height_m - level.height_m;  // -z a_y < above
+    if (ay > 0.0) {
+      if (below <= 0.0) continue;
+      dl = std::max(dl, fb * ay / below);
+    } else if (ay < 0.0) {
+      if (above <= 0.0) continue;
+      dl = std::max(dl, fb * -ay / above);
+    }
+    if (!(dl <= dh)) continue;
+    const auto d_lo = static_cast<float>(0.999 * dl);
+    const auto d_hi = static_cast<float>(1.001 * dh);
     for (int u = 0; u < W; ++u) {
       const float d = row[u];
       if (!(d >= d_lo && d <= d_hi)) continue;  // also drops NaN, <= 0 and infinity
