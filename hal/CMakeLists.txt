@@ -18,3 +18,8 @@ lineup_set_warnings(lineup_hal)
 install(TARGETS lineup_hal LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 add_subdirectory(sim)
+
+# Real devices on serial lines, with their emulators (docs/hal/ptu.md, docs/hal/rwi_base.md).
+add_subdirectory(serial)
+add_subdirectory(ptu)
+add_subdirectory(rwi)

@@ -13,7 +13,8 @@
 // | base/bumpers     | out | msg::BumpPanels      | sensor  | as the device          | pressed panels                 |
 // | base/state       | out | msg::BaseState       | state   | state_rate_hz (10 Hz)  | limits, bumped, watchdog       |
 //
-// Parameters: backend (default "sim"), max_v_mps (0.20), max_omega_radps (0.8), accel_mps2
+// Parameters: backend (default "sim"), sonar_backend, laser_backend, bumpers_backend (default:
+// backend; real robot: docs/hal/rwi_base.md), max_v_mps (0.20), max_omega_radps (0.8), accel_mps2
 // (0.3), rot_accel_radps2 (1.5), watchdog_s (0.5), control_rate_hz (20), state_rate_hz (10).
 // Timers run on the host's clock: simulated time in simulation.
 #include <algorithm>
@@ -55,10 +56,12 @@ class BaseDriver final : public lineup::Component {
     safety_ = std::make_unique<hal::BaseSafety>(limits);
 
     base_ = hal::open<hal::MobileBase>(ctx);
+    // The sensors use the base's backend unless named apart (the real robot's sonar ring and
+    // striper are not on the base controller's line).
     const auto backend = p.get<std::string>("backend", "sim");
-    sonar_ = hal::Registry<hal::RangeRing>::instance().create(ctx, "backend", backend);
-    laser_ = hal::Registry<hal::LaserStripe>::instance().create(ctx, "backend", backend);
-    bumpers_ = hal::Registry<hal::Bumpers>::instance().create(ctx, "backend", backend);
+    sonar_ = hal::open<hal::RangeRing>(ctx, "sonar_backend", backend);
+    laser_ = hal::open<hal::LaserStripe>(ctx, "laser_backend", backend);
+    bumpers_ = hal::open<hal::Bumpers>(ctx, "bumpers_backend", backend);
 
     odom_pub_ = ctx.publisher(topics::kBaseOdom);
     sonar_pub_ = ctx.publisher(topics::kBaseSonar);
