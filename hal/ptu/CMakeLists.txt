@@ -22,3 +22,6 @@ lineup_set_warnings(lineup_hal_ptu_emulator)
 add_executable(lineup_ptu_emulator tools/ptu_emulator.cpp)
 target_link_libraries(lineup_ptu_emulator PRIVATE lineup_hal_ptu_emulator CLI11::CLI11)
 lineup_set_warnings(lineup_ptu_emulator)
+# Never unloaded: the registry (in lineup_hal, which stays loaded) keeps this library's factories,
+# and a second load would register them twice.
+target_link_options(lineup_hal_ptu PRIVATE LINKER:-z,nodelete)

@@ -22,3 +22,6 @@ lineup_set_warnings(lineup_hal_rwi_emulator)
 add_executable(lineup_rwi_emulator tools/rwi_emulator.cpp)
 target_link_libraries(lineup_rwi_emulator PRIVATE lineup_hal_rwi_emulator CLI11::CLI11)
 lineup_set_warnings(lineup_rwi_emulator)
+# Never unloaded: the registry (in lineup_hal, which stays loaded) keeps this library's factories,
+# and a second load would register them twice.
+target_link_options(lineup_hal_rwi PRIVATE LINKER:-z,nodelete)

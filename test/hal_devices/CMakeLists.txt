@@ -18,3 +18,4 @@ set_tests_properties(lineup_hal_drivers_on_emulators_tests PROPERTIES TIMEOUT 12
 lineup_catch_test(lineup_hal_device_fuzz_tests 213 fuzz_test.cpp)
 target_link_libraries(lineup_hal_device_fuzz_tests PRIVATE lineup_hal_ptu_core lineup_hal_rwi_core)
 set_tests_properties(lineup_hal_device_fuzz_tests PROPERTIES TIMEOUT 60)
+target_compile_definitions(lineup_hal_drivers_on_emulators_tests PRIVATE LINEUP_TEST_ROBOT_YAML="${PROJECT_SOURCE_DIR}/config/robot.yaml")

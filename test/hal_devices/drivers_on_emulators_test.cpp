@@ -130,3 +130,26 @@ TEST_CASE("head and base drivers run the real backends against the emulators") {
   // On shutdown the base is halted.
   REQUIRE(eventually([&] { return rwi.state().trans_velocity == 0; }, 5s));
 }
+
+TEST_CASE("config/robot.yaml starts its base and head when its serial devices are the emulators") {
+  lineup::hal::ptu::Emulator ptu;
+  lineup::hal::rwi::Emulator rwi;
+  auto config = lineup::load_host_config(LINEUP_TEST_ROBOT_YAML);
+  config.domain_id = kDomain + 1;
+  config.name = "robot_yaml_test";
+  auto replace = [](std::string& text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+  };
+  for (auto& c : config.components) {
+    if (c.name == "base") replace(c.parameters_yaml, "/dev/ttyS0", rwi.path());
+    if (c.name == "head") replace(c.parameters_yaml, "/dev/ttyS1", ptu.path());
+  }
+  lineup::Host host(config);
+  host.start();
+  for (const auto& s : host.status()) REQUIRE(s.state == lineup::ComponentState::kActive);
+  REQUIRE(eventually([&] { return rwi.state().direct_mode && rwi.state().reports_sent > 0; }, 10s));
+  REQUIRE(eventually([&] { return ptu.state().terse && !ptu.state().echo; }, 10s));
+  host.stop();
+}
