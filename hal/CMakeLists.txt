@@ -19,3 +19,8 @@ install(TARGETS lineup_hal LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 add_subdirectory(map)
 add_subdirectory(sim)
+
+# Real devices on serial lines, with their emulators (docs/hal/ptu.md, docs/hal/rwi_base.md).
+add_subdirectory(serial)
+add_subdirectory(ptu)
+add_subdirectory(rwi)
