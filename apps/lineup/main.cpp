@@ -24,6 +24,7 @@
 #include <mutex>
 #include <thread>
 
+#include "errand_commands.hpp"
 #include "json_text.hpp"
 
 namespace {
@@ -287,6 +288,7 @@ int main(int argc, char** argv) {
   auto* hlist = host->add_subcommand("list", "hosts and their components' states, from heartbeats");
   hlist->add_option("--wait", host_wait_s, "listening time (s)")->check(CLI::PositiveNumber);
 
+  lineup::cli::add_errand_commands(app, {&common.domain, &common.profile, &common.profiles_file});
   CLI11_PARSE(app, argc, argv);
   ::signal(SIGINT, on_signal);
   ::signal(SIGTERM, on_signal);

@@ -96,4 +96,8 @@ inline constexpr Topic<msg::StereoFrame> kSimCameraStereo{"sim/camera/stereo", Q
 // Ground truth: for evaluation and tools ONLY. No behaviour component may subscribe to it.
 inline constexpr Topic<msg::GroundTruth> kSimGroundTruth{"sim/ground_truth", QosPreset::kSensor};
 
+// Requests to cup_detector (components/cup_detector): CUP_ACTION_TAKE_REFERENCE when the holder
+// is known to be empty (the errand sends it before ordering).
+inline constexpr Topic<msg::CupCommand> kCupCommand{"cup/command", QosPreset::kEvent};
+
 }  // namespace lineup::topics

@@ -1,0 +1,67 @@
+# The whole coffee errand in simulation, in one host process (issue 6, paper Table 2):
+#   build/apps/lineup_host/lineup_host --config config/sim_coffee.yaml
+#   build/apps/lineup/lineup order coffee --wait          # in another terminal
+#   build/apps/lineup/lineup errand status --follow
+# Simulated clock: the simulator is the time source; every timer runs on simulated time.
+#
+# UNTESTED as a whole: people_detector (component), localizer, navigator, drive_mux and
+# stand_in_line are built on other branches and are written here from their topic contracts
+# (components/core/include/lineup/topics.hpp) with their default parameters; cup_camera is
+# expected to publish the rendered holder image on cup/image (no longer cup/state, which is
+# cup_detector's output).
+#
+# Data flow: simulator -> drivers (base, head, speech, cameras) -> people_detector, localizer,
+# cup_detector -> errand -> navigator / stand_in_line -> drive_mux (owner from drive/select) ->
+# base/cmd_vel -> base_driver.
+host:
+  name: sim_coffee
+  domain: 0
+  clock: sim
+components:
+  - name: simulator
+    library: simulator
+    parameters:
+      scenario: scenarios/line_of_3.yaml   # relative: against the source tree's config/
+      real_time_factor: 1.0                # 0 = as fast as possible
+      camera_rate_hz: 5.0
+  # Drivers: the same on Xavier, only `backend:` differs.
+  - name: base
+    library: base_driver
+    parameters: {backend: sim, max_v_mps: 0.20, watchdog_s: 0.5}
+  - name: head
+    library: head_driver
+    parameters: {backend: sim}
+  - name: speech
+    library: speech
+    parameters: {backend: sim}
+  - name: cup_camera                       # sim/cup/image -> cup/image
+    library: cup_camera
+    parameters: {backend: sim}
+  - name: stereo                           # sim/camera/stereo -> camera/stereo
+    library: stereo_camera
+    parameters: {backend: sim}
+  # Perception.
+  - name: people                           # camera/stereo -> people/detections
+    library: people_detector
+  - name: cup_detector                     # cup/image -> cup/state
+    library: cup_detector
+    parameters: {debounce_frames: 3, threshold: 0.5}
+  # Localisation, navigation, standing in line, arbitration.
+  - name: localizer                        # base/odom, base/laser -> nav/pose
+    library: localizer
+  - name: navigator                        # nav/goal -> nav/cmd_vel, nav/status
+    library: navigator
+  - name: stand_in_line                    # line/task, people/detections -> line/cmd_vel, line/status
+    library: stand_in_line
+  - name: drive_mux                        # drive/select + */cmd_vel -> base/cmd_vel
+    library: drive_mux
+  # The errand: Table 2.
+  - name: errand
+    library: errand
+    parameters:
+      places_file: maps/xavier_floor.places.yaml
+      approach_place: line_approach
+      point_of_service_place: point_of_service
+      default_return_place: foyer_entrance   # if no nav/pose was heard when the order came
+      phrase: "Hello. One {item}, please."
+      waiting_for_cup_timeout_s: 300
