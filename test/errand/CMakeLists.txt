@@ -28,3 +28,11 @@ target_include_directories(lineup_errand_cli_tests PRIVATE ${CMAKE_CURRENT_SOURC
 target_compile_definitions(lineup_errand_cli_tests PRIVATE LINEUP_TOOL="$<TARGET_FILE:lineup>")
 add_dependencies(lineup_errand_cli_tests lineup lineup_component_errand lineup_component_speech)
 set_tests_properties(lineup_errand_cli_tests PROPERTIES TIMEOUT 120)
+
+# The cup_detector component over DDS, fed with rendered holder images.
+lineup_catch_test(lineup_cup_detector_dds_tests 192 cup_detector_dds_test.cpp)
+target_include_directories(lineup_cup_detector_dds_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(lineup_cup_detector_dds_tests PRIVATE lineup::sim_render)
+add_dependencies(lineup_cup_detector_dds_tests lineup_component_cup_detector)
+set_tests_properties(lineup_cup_detector_dds_tests PROPERTIES TIMEOUT 90)
+target_compile_definitions(lineup_errand_dds_tests PRIVATE LINEUP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

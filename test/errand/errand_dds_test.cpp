@@ -138,3 +138,15 @@ TEST_CASE("over DDS: a missing cup fails the errand with its reason; cancel stop
   }));
   host.stop();
 }
+
+TEST_CASE("config/sim_coffee.yaml parses and names every component of the errand in simulation") {
+  const auto cfg = lineup::load_host_config(LINEUP_SOURCE_CONFIG_DIR "/sim_coffee.yaml");
+  CHECK(cfg.simulated_clock);
+  std::vector<std::string> libraries;
+  for (const auto& c : cfg.components) libraries.push_back(c.library);
+  const std::vector<std::string> expected = {"simulator",       "base_driver", "head_driver", "speech",
+                                             "cup_camera",      "stereo_camera", "people_detector",
+                                             "cup_detector",    "localizer",   "navigator",   "stand_in_line",
+                                             "drive_mux",       "errand"};
+  CHECK(libraries == expected);
+}
