@@ -10,3 +10,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 target_sources(lineup PRIVATE detect_command.cpp)
 target_link_libraries(lineup PRIVATE lineup::people_detector_params opencv_core opencv_imgproc
                                      opencv_imgcodecs yaml-cpp)
+# The errand's commands (order, errand status/cancel): apps/lineup/errand_commands.cpp.
+target_sources(lineup PRIVATE errand_commands.cpp)
+target_link_libraries(lineup PRIVATE lineup::errand)
+target_compile_definitions(lineup PRIVATE LINEUP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

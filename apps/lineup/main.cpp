@@ -25,6 +25,7 @@
 #include <thread>
 
 #include "detect_command.hpp"
+#include "errand_commands.hpp"
 #include "json_text.hpp"
 
 namespace {
@@ -290,6 +291,7 @@ int main(int argc, char** argv) {
 
   lineup::cli::add_detect_command(app);  // lineup detect (detect_command.cpp)
 
+  lineup::cli::add_errand_commands(app, {&common.domain, &common.profile, &common.profiles_file});
   CLI11_PARSE(app, argc, argv);
   ::signal(SIGINT, on_signal);
   ::signal(SIGTERM, on_signal);
