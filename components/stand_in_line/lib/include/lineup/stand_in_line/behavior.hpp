@@ -1,0 +1,226 @@
+#pragma once
+// The stand-in-line behaviour (paper, Section 3.2, Figures 9 and 10) as a plain state machine:
+// fed with people seen by the camera, the robot's pose, its range sensors and the head's pan, it
+// returns velocity and head commands. No middleware: components/stand_in_line is the adapter.
+//
+//   IDLE --start--> APPROACHING: drive to the observation point observe_offset_m (150 cm) beside
+//        the point of service, facing across the line.
+//   SEARCHING: look (stop, point the head, gather look_frames people messages), order what was
+//        seen into a line (lineup::line::order_line). Nobody at the point of service: take the
+//        head. Otherwise, if the place where the next person would stand (the last person's
+//        position, orientation and the mean personal space) was in view and empty: the end is
+//        found. Else move beside that place and look again.
+//   JOINING: drive into the line behind the last person, at the mean of the closest and farthest
+//        spacing, facing them. Beyond the paper: look at the spot once more before committing
+//        and keep watching it while entering; someone there (a late joiner) -> re-plan.
+//   IN_LINE: keep the spacing to the person in front from the laser stripe (sonar as fallback),
+//        move up when the gap opens, back off when they back into the robot's space, steer
+//        toward them (curved lines). A smooth laser profile ahead is the counter -> AT_HEAD.
+//        Beyond the paper: when the one in front stays still while the line ahead moves on, ask
+//        "Excuse me, are you in line?" and, if they still do not move, join behind the next one.
+//   AT_HEAD: at the point of service; the errand orders. LEAVE -> step aside -> LEFT.
+//   CANCEL -> CANCELLED (stopped). FAILED with a reason (no pose, no end found, time out).
+//
+// paper_mode switches off everything marked "beyond the paper" (the trial suite compares both).
+// All poses are in the map frame; detections arrive in the robot frame with the robot's map pose
+// at their stamp. Times are seconds on the component's clock.
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <lineup/line_model/line_model.hpp>
+
+namespace lineup::line {
+
+enum class State : std::uint8_t {
+  kIdle = 0,
+  kApproaching = 1,
+  kSearching = 2,
+  kJoining = 3,
+  kInLine = 4,
+  kAtHead = 5,
+  kLeft = 6,
+  kFailed = 7,
+  kCancelled = 8,
+  kLeaving = 9,  // stepping out after LEAVE (reported as AT_HEAD's successor, LEFT when done)
+};
+const char* to_string(State s);
+
+struct BehaviorConfig {
+  bool paper_mode = false;          // off: every improvement beyond the paper
+  double max_speed_mps = 0.20;      // the paper's safety limit
+  double max_omega_radps = 0.6;
+  double accel_mps2 = 0.3;          // for braking distances
+  double observe_offset_m = 1.5;    // observation distance from the line (paper: 150 cm)
+  int observe_side = 0;             // +1 left of the line's direction, -1 right, 0 the robot's side
+  double position_tolerance_m = 0.06;
+  double heading_tolerance_rad = 0.06;
+  double robot_radius_m = 0.31;
+  double stop_clearance_m = 0.18;   // stop driving forward when an obstacle is this close to the rim
+  // Looking.
+  double camera_fov_rad = 1.0;      // usable horizontal field of the detector (65 deg camera, margins)
+  double camera_min_range_m = 0.8;  // people are detected from here ...
+  double camera_max_range_m = 3.8;  // ... to here
+  double head_settle_s = 0.4;       // after the head stops, before detections count
+  int look_frames = 3;              // people messages per look
+  double look_timeout_s = 5.0;
+  double max_search_m = 15.0;       // give up when the end is not found this far from the counter
+  double join_fraction = 0.5;       // where in the closest..farthest band to stand (paper: the mean)
+  // In line.
+  double move_up_deadband_m = 0.12; // move up when the gap exceeds the target by this
+  double back_off_margin_m = 0.05;  // back off when closer than the closest spacing minus this
+  double track_corridor_m = 0.40;   // half-width of the corridor ahead in which the one in front is
+  double front_lost_m = 2.6;        // nothing within this ahead: the one in front has gone
+  // The counter: a straight, smooth laser profile.
+  int counter_min_points = 20;
+  double counter_max_residual_m = 0.012;
+  double counter_min_span_m = 0.35;
+  double at_head_radius_m = 0.15;   // the robot stops this close to the point of service
+  // Beyond the paper.
+  double stall_s = 12.0;            // the one in front still this long while the line ahead moved
+  double answer_wait_s = 8.0;       // after asking "are you in line?"
+  // Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+// A person in the robot frame (from people/detections).
+struct SeenPerson {
+  Vec2 p_R;                      // position in the robot frame
+  double theta_R_rad = 0.0;      // body orientation in the robot frame
+  double orientation_confidence = 1.0;
+};
+
+// Range sensors as points in the robot frame (the component converts the scans).
+struct RangePoints {
+  std::vector<Vec2> laser_R;     // laser stripe returns (leg height), robot frame
+  std::vector<Vec2> sonar_R;     // sonar echoes (on the rim, at 0.6 m), robot frame
+  bool laser_valid = false;
+  bool sonar_valid = false;
+};
+
+struct Command {
+  double v_mps = 0.0;
+  double omega_radps = 0.0;
+  bool drive = false;                   // publish the velocity (false: idle, nothing to send)
+  std::optional<double> head_pan_rad;   // where the head should point (robot frame)
+  std::optional<std::string> say;       // speak this once
+};
+
+// A tracked person in the map frame (what the robot remembers of the line).
+struct Track {
+  Person person;
+  double first_seen_s = 0.0;
+  double last_seen_s = 0.0;
+  double last_moved_s = 0.0;
+  Vec2 moved_from;
+  int hits = 0;
+  int misses = 0;
+  bool bystander = false;  // judged not in line (asked, did not move up)
+};
+
+struct LineView {
+  bool valid = false;
+  std::vector<Person> members;   // ordered from the point of service
+  std::vector<double> gaps_m;
+  std::optional<Pose2> join_pose;
+  double direction_rad = 0.0;
+};
+
+class Behavior {
+ public:
+  explicit Behavior(BehaviorConfig config = {}, PersonalSpace ps = {});
+
+  // Tasks. point_of_service.theta_rad: the direction in which the line forms.
+  void start(const Pose2& point_of_service, double now_s);
+  void cancel(double now_s);
+  void leave(double now_s);
+
+  // A people message: who the camera saw, with the robot's map pose at the image's stamp and the
+  // head's pan then.
+  void on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad, std::span<const SeenPerson> people);
+  void on_ranges(const RangePoints& ranges);
+  void on_bumped(bool pressed) { bumped_ = pressed; }
+
+  // One control step with the robot's current map pose and the head's pan.
+  Command step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving);
+
+  State state() const { return state_; }
+  const std::string& detail() const { return detail_; }
+  int people_ahead() const { return people_ahead_; }
+  const LineView& line() const { return view_; }
+  const std::vector<Track>& tracks() const { return tracks_; }
+  const Pose2& point_of_service() const { return pos_; }
+  const BehaviorConfig& config() const { return cfg_; }
+  const PersonalSpace& personal_space() const { return ps_; }
+  int replans() const { return replans_; }
+
+ private:
+  enum class Phase : std::uint8_t { kDrive, kLook };
+  void set_state(State s, std::string detail, double now_s);
+  void begin_look(const Vec2& target, double now_s);
+  void evaluate(double now_s, const Pose2& X_MR);
+  std::vector<Person> usable_people() const;
+  bool in_view(const Vec2& p_M, const Pose2& X_MR, double pan_rad) const;
+  bool spot_taken(const Pose2& spot) const;
+  Command drive_to(const Pose2& X_MR, const Pose2& goal, bool final_heading, Command c) const;
+  double clearance_ahead_m() const;
+  double clearance_behind_m() const;
+  std::optional<Vec2> front_person_R(const Pose2& X_MR) const;
+  bool counter_ahead(const Pose2& X_MR, double* distance_m);
+  bool on_counter(const Pose2& X_MR, const Vec2& p_R, double margin_m) const;
+  Command in_line_step(double now_s, const Pose2& X_MR, Command c);
+
+  BehaviorConfig cfg_;
+  PersonalSpace ps_;
+  ChainRules rules_;
+  State state_ = State::kIdle;
+  std::string detail_ = "idle";
+  double state_since_s_ = 0.0;
+  Pose2 pos_;
+  int side_ = 1;
+  Phase phase_ = Phase::kDrive;
+  Pose2 goal_;
+  bool goal_final_heading_ = true;
+  std::vector<Pose2> waypoints_;  // before goal_ (detours)
+  Vec2 look_target_;
+  double look_started_s_ = 0.0;
+  double look_ready_s_ = -1.0;
+  int look_frames_ = 0;
+  bool look_for_commit_ = false;
+  bool committed_ = false;  // the final look before entering was done
+  std::vector<Track> tracks_;
+  LineView view_;
+  RangePoints ranges_;
+  bool bumped_ = false;
+  int people_ahead_ = 0;
+  int replans_ = 0;
+  double last_pan_ = 0.0;
+  bool have_pose_ = false;
+  // In line: the one in front and the question.
+  std::optional<double> asked_s_;
+  std::optional<double> front_still_since_s_;
+  std::optional<Vec2> front_last_M_;
+  std::optional<std::string> pending_say_;
+  std::optional<double> blocked_since_s_;
+  std::optional<std::pair<Vec2, Vec2>> counter_M_;  // a point of the counter's face and its normal
+  bool moving_up_ = false;
+  bool backing_ = false;
+};
+
+// Poses of the robot over time, to place detections at their image's stamp.
+class PoseHistory {
+ public:
+  explicit PoseHistory(double keep_s = 3.0) : keep_s_(keep_s) {}
+  void add(double t_s, const Pose2& X_MR);
+  // Interpolated (nearest at the ends); nullopt when empty.
+  std::optional<Pose2> at(double t_s) const;
+
+ private:
+  double keep_s_;
+  std::vector<std::pair<double, Pose2>> poses_;
+};
+
+}  // namespace lineup::line

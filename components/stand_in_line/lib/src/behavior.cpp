@@ -1,0 +1,698 @@
+#include "lineup/stand_in_line/behavior.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace lineup::line {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kLegRadiusM = 0.07;    // the laser sees legs: their centre is this much further
+constexpr double kTrackGateM = 0.45;    // a detection this close to a track is that person
+constexpr double kMovedM = 0.2;         // a track that shifts this far has moved
+constexpr const char* kAskText = "Excuse me, are you in line?";
+
+double clamp_abs(double v, double m) { return std::clamp(v, -m, m); }
+
+}  // namespace
+
+const char* to_string(State s) {
+  switch (s) {
+    case State::kIdle: return "IDLE";
+    case State::kApproaching: return "APPROACHING";
+    case State::kSearching: return "SEARCHING";
+    case State::kJoining: return "JOINING";
+    case State::kInLine: return "IN_LINE";
+    case State::kAtHead: return "AT_HEAD";
+    case State::kLeft: return "LEFT";
+    case State::kFailed: return "FAILED";
+    case State::kCancelled: return "CANCELLED";
+    case State::kLeaving: return "LEAVING";
+  }
+  return "?";
+}
+
+void BehaviorConfig::validate() const {
+  auto need = [](bool ok, const char* field, const char* rule) {
+    if (!ok) throw std::invalid_argument(std::string("stand_in_line: ") + field + ": " + rule);
+  };
+  need(max_speed_mps > 0.0 && max_speed_mps <= 1.0, "max_speed_mps", "must be in (0, 1]");
+  need(max_omega_radps > 0.0 && max_omega_radps <= 3.0, "max_omega_radps", "must be in (0, 3]");
+  need(observe_offset_m >= 0.5 && observe_offset_m <= 4.0, "observe_offset_m", "must be in [0.5, 4]");
+  need(observe_side >= -1 && observe_side <= 1, "observe_side", "must be -1, 0 or 1");
+  need(camera_min_range_m > 0.0 && camera_max_range_m > camera_min_range_m, "camera_max_range_m",
+       "must exceed camera_min_range_m > 0");
+  need(camera_fov_rad > 0.1 && camera_fov_rad < 3.0, "camera_fov_rad", "must be in (0.1, 3)");
+  need(look_frames >= 1 && look_frames <= 50, "look_frames", "must be in [1, 50]");
+  need(join_fraction >= 0.0 && join_fraction <= 1.0, "join_fraction", "must be in [0, 1]");
+  need(max_search_m > 1.0, "max_search_m", "must exceed 1");
+  need(robot_radius_m > 0.05 && robot_radius_m < 1.0, "robot_radius_m", "must be in (0.05, 1)");
+}
+
+Behavior::Behavior(BehaviorConfig config, PersonalSpace ps)
+    : cfg_(config), ps_(std::move(ps)), rules_(config.paper_mode ? paper_rules() : ChainRules{}) {
+  cfg_.validate();
+}
+
+void Behavior::set_state(State s, std::string detail, double now_s) {
+  if (s != state_) state_since_s_ = now_s;
+  state_ = s;
+  detail_ = std::move(detail);
+}
+
+void Behavior::start(const Pose2& point_of_service, double now_s) {
+  pos_ = point_of_service;
+  tracks_.clear();
+  view_ = {};
+  waypoints_.clear();
+  replans_ = 0;
+  people_ahead_ = 0;
+  committed_ = false;
+  counter_M_.reset();
+  asked_s_.reset();
+  front_still_since_s_.reset();
+  front_last_M_.reset();
+  side_ = cfg_.observe_side;
+  phase_ = Phase::kDrive;
+  goal_final_heading_ = true;
+  // The observation point and its side are fixed at the first step (needs the robot's pose).
+  set_state(State::kApproaching, "going to the observation point beside the point of service", now_s);
+  have_pose_ = false;
+}
+
+void Behavior::cancel(double now_s) {
+  waypoints_.clear();
+  set_state(State::kCancelled, "cancelled", now_s);
+}
+
+void Behavior::leave(double now_s) {
+  if (state_ == State::kIdle || state_ == State::kCancelled || state_ == State::kFailed ||
+      state_ == State::kLeft) {
+    return;
+  }
+  const int side = side_ == 0 ? 1 : side_;
+  const Vec2 aside = position(pos_) + 1.2 * unit(pos_.theta_rad + side * 0.5 * kPi);
+  waypoints_.clear();
+  goal_ = {aside.x_m, aside.y_m, pos_.theta_rad};
+  goal_final_heading_ = true;
+  phase_ = Phase::kDrive;
+  set_state(State::kLeaving, "stepping out of the line", now_s);
+}
+
+std::vector<Person> Behavior::usable_people() const {
+  std::vector<Person> out;
+  for (const Track& t : tracks_) {
+    if (t.hits >= 2 && !t.bystander) out.push_back(t.person);
+  }
+  return out;
+}
+
+bool Behavior::in_view(const Vec2& p_M, const Pose2& X_MR, double pan_rad) const {
+  const double d = norm(p_M - position(X_MR));
+  if (d < cfg_.camera_min_range_m || d > cfg_.camera_max_range_m) return false;
+  const double bearing = wrap_angle(heading(position(X_MR), p_M) - X_MR.theta_rad - pan_rad);
+  return std::abs(bearing) <= 0.5 * cfg_.camera_fov_rad;
+}
+
+void Behavior::on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad,
+                         std::span<const SeenPerson> people) {
+  if (state_ == State::kIdle || state_ == State::kCancelled || state_ == State::kFailed) return;
+  std::vector<bool> matched(tracks_.size(), false);
+  for (const SeenPerson& s : people) {
+    if (!std::isfinite(s.p_R.x_m) || !std::isfinite(s.p_R.y_m) || !std::isfinite(s.theta_R_rad)) continue;
+    const Vec2 p = to_world(X_MR, s.p_R);
+    const double theta = wrap_angle(s.theta_R_rad + X_MR.theta_rad);
+    std::optional<std::size_t> best;
+    double best_d = kTrackGateM;
+    for (std::size_t i = 0; i < tracks_.size(); ++i) {
+      if (matched[i]) continue;
+      const double d = norm(position(tracks_[i].person.pose) - p);
+      if (d < best_d) {
+        best_d = d;
+        best = i;
+      }
+    }
+    if (!best) {
+      Track t;
+      t.person = {{p.x_m, p.y_m, theta}, s.orientation_confidence, 0};
+      t.first_seen_s = t.last_seen_s = t.last_moved_s = stamp_s;
+      t.moved_from = p;
+      t.hits = 1;
+      tracks_.push_back(t);
+      matched.push_back(true);
+      continue;
+    }
+    Track& t = tracks_[*best];
+    matched[*best] = true;
+    // A running mean while the person stands, quicker when they move.
+    const double kAlpha = std::max(0.25, 1.0 / (t.hits + 1));
+    const Vec2 old = position(t.person.pose);
+    const Vec2 np = old + kAlpha * (p - old);
+    double th = t.person.pose.theta_rad;
+    if (s.orientation_confidence >= rules_.min_orientation_confidence) {
+      const Vec2 u = (1.0 - kAlpha) * unit(th) + kAlpha * unit(theta);
+      th = norm(u) > 1e-6 ? std::atan2(u.y_m, u.x_m) : theta;
+      t.person.orientation_confidence = std::max(s.orientation_confidence, 0.8 * t.person.orientation_confidence);
+    }
+    t.person.pose = {np.x_m, np.y_m, th};
+    if (norm(np - t.moved_from) > kMovedM) {
+      t.moved_from = np;
+      t.last_moved_s = stamp_s;
+    }
+    t.last_seen_s = stamp_s;
+    ++t.hits;
+    t.misses = 0;
+  }
+  // Tracks in view but not seen: gone (served, walked off) after three misses.
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (matched[i]) continue;
+    if (in_view(position(tracks_[i].person.pose), X_MR, head_pan_rad)) ++tracks_[i].misses;
+  }
+  std::erase_if(tracks_, [](const Track& t) { return t.misses >= 3; });
+  if (phase_ == Phase::kLook && look_ready_s_ >= 0.0 && stamp_s >= look_ready_s_) ++look_frames_;
+}
+
+void Behavior::on_ranges(const RangePoints& ranges) { ranges_ = ranges; }
+
+void Behavior::begin_look(const Vec2& target, double now_s) {
+  phase_ = Phase::kLook;
+  look_target_ = target;
+  look_started_s_ = now_s;
+  look_ready_s_ = -1.0;
+  look_frames_ = 0;
+}
+
+bool Behavior::spot_taken(const Pose2& spot) const {
+  // Someone (other than the planned last person) within the closest spacing of the spot.
+  const Vec2 s = position(spot);
+  const std::optional<Vec2> last =
+      view_.members.empty() ? std::nullopt : std::optional<Vec2>(position(view_.members.back().pose));
+  for (const Track& t : tracks_) {
+    if (t.hits < 2 || t.bystander) continue;
+    const Vec2 p = position(t.person.pose);
+    if (last && norm(p - *last) < 0.3) continue;
+    if (norm(p - s) < std::max(0.45, ps_.radius_m(0.0) - 0.1)) return true;
+  }
+  return false;
+}
+
+void Behavior::evaluate(double now_s, const Pose2& X_MR) {
+  const std::vector<Person> people = usable_people();
+  const OrderedLine ordered = order_line(ps_, rules_, people, pos_);
+  const bool was_commit_look = look_for_commit_;
+  look_for_commit_ = false;
+  const std::optional<Pose2> planned = view_.join_pose;
+  const bool was_joining = state_ == State::kJoining && planned.has_value();
+  view_ = {};
+  view_.valid = true;
+  for (std::size_t k = 0; k < ordered.members.size(); ++k) {
+    view_.members.push_back(people[ordered.members[k]]);
+    view_.gaps_m.push_back(ordered.gaps_m[k]);
+  }
+  Pose2 join;
+  std::string why;
+  if (ordered.empty()) {
+    join = {pos_.x_m, pos_.y_m, wrap_angle(pos_.theta_rad + kPi)};
+    view_.direction_rad = pos_.theta_rad;
+    why = "nobody at the point of service: taking the head of the line";
+  } else {
+    const Person& last = people[ordered.members.back()];
+    const double dir = end_direction(people, ordered, pos_);
+    view_.direction_rad = dir;
+    const Vec2 e = expected_next(ps_, last, dir);
+    if (!in_view(e, X_MR, last_pan_)) {
+      if (was_joining) ++replans_;  // the line grew while the robot was entering it
+      // Move beside the place where the next person would stand, and look there.
+      const Vec2 o = e + cfg_.observe_offset_m * unit(dir + side_ * 0.5 * kPi);
+      if (norm(e - position(pos_)) > cfg_.max_search_m) {
+        set_state(State::kFailed, "no end of the line within " + std::to_string(cfg_.max_search_m) + " m", now_s);
+        return;
+      }
+      goal_ = {o.x_m, o.y_m, dir};
+      goal_final_heading_ = true;
+      look_target_ = e;
+      phase_ = Phase::kDrive;
+      committed_ = false;
+      set_state(State::kSearching,
+                "moving down the line: " + std::to_string(ordered.members.size()) + " in line so far", now_s);
+      return;
+    }
+    const JoinPlan j = join_behind(ps_, last, dir, cfg_.join_fraction);
+    join = j.pose;
+    why = "joining behind the last of " + std::to_string(ordered.members.size());
+  }
+  view_.join_pose = join;
+  people_ahead_ = static_cast<int>(ordered.members.size());
+  const bool same_plan = planned && norm(position(*planned) - position(join)) < 0.3;
+  if (planned && !same_plan && state_ == State::kJoining) ++replans_;
+  goal_ = join;
+  goal_final_heading_ = true;
+  waypoints_.clear();
+  phase_ = Phase::kDrive;
+  if (cfg_.paper_mode || (was_commit_look && same_plan)) {
+    committed_ = true;
+  } else {
+    // Beyond the paper: one more look at the spot itself before committing (late joiners).
+    committed_ = false;
+    look_for_commit_ = true;
+    begin_look(position(join), now_s);
+  }
+  set_state(State::kJoining, why, now_s);
+}
+
+double Behavior::clearance_ahead_m() const {
+  const double r = cfg_.robot_radius_m;
+  double c = kInf;
+  if (ranges_.laser_valid) {
+    for (const Vec2& p : ranges_.laser_R) {
+      if (p.x_m <= 0.0 || std::abs(p.y_m) > r + 0.05) continue;
+      c = std::min(c, p.x_m - std::sqrt(std::max(0.0, r * r - p.y_m * p.y_m)));
+    }
+  }
+  if (ranges_.sonar_valid) {
+    for (const Vec2& p : ranges_.sonar_R) {
+      if (p.x_m <= 0.0 || std::abs(std::atan2(p.y_m, p.x_m)) > 0.45) continue;
+      c = std::min(c, norm(p) - r);
+    }
+  }
+  return c;
+}
+
+double Behavior::clearance_behind_m() const {
+  if (!ranges_.sonar_valid) return 0.0;  // unknown: do not back up blind
+  double c = kInf;
+  for (const Vec2& p : ranges_.sonar_R) {
+    if (p.x_m >= 0.0 || std::abs(std::atan2(p.y_m, -p.x_m)) > 0.6) continue;
+    c = std::min(c, norm(p) - cfg_.robot_radius_m);
+  }
+  return c;
+}
+
+bool Behavior::on_counter(const Pose2& X_MR, const Vec2& p_R, double margin_m) const {
+  if (!counter_M_) return false;
+  // On the face or beyond it, seen from the robot's side.
+  const Vec2 p = to_world(X_MR, p_R);
+  const Vec2 n = counter_M_->second;
+  const double robot_side = dot(position(X_MR) - counter_M_->first, n) >= 0.0 ? 1.0 : -1.0;
+  return robot_side * dot(p - counter_M_->first, n) < margin_m;
+}
+
+std::optional<Vec2> Behavior::front_person_R(const Pose2& X_MR) const {
+  std::optional<Vec2> nearest;
+  if (ranges_.laser_valid) {
+    for (const Vec2& p : ranges_.laser_R) {
+      if (p.x_m <= 0.0 || p.x_m > cfg_.front_lost_m || std::abs(p.y_m) > cfg_.track_corridor_m) continue;
+      if (on_counter(X_MR, p, 0.06)) continue;
+      if (!nearest || p.x_m < nearest->x_m) nearest = p;
+    }
+    if (nearest) {
+      // The leg cluster around the nearest return: its centre gives the bearing.
+      Vec2 sum;
+      int n = 0;
+      for (const Vec2& p : ranges_.laser_R) {
+        if (norm(p - *nearest) < 0.3 && !on_counter(X_MR, p, 0.06)) {
+          sum = sum + p;
+          ++n;
+        }
+      }
+      return (1.0 / n) * sum;
+    }
+  }
+  if (ranges_.sonar_valid) {
+    for (const Vec2& p : ranges_.sonar_R) {
+      if (p.x_m <= 0.0 || std::abs(std::atan2(p.y_m, p.x_m)) > 0.45 || norm(p) > cfg_.front_lost_m) continue;
+      if (on_counter(X_MR, p, 0.15)) continue;  // sonar points sit on the beam's axis: coarse
+      if (!nearest || norm(p) < norm(*nearest)) nearest = p;
+    }
+  }
+  return nearest;
+}
+
+bool Behavior::counter_ahead(const Pose2& X_MR, double* distance_m) {
+  if (!ranges_.laser_valid) return false;
+  std::vector<Vec2> pts;
+  for (const Vec2& p : ranges_.laser_R) {
+    if (p.x_m > 0.0 && norm(p) < 2.0) pts.push_back(p);
+  }
+  if (static_cast<int>(pts.size()) < cfg_.counter_min_points) return false;
+  // Total least squares line through the points; a counter face is straight and unbroken.
+  Vec2 m;
+  for (const Vec2& p : pts) m = m + p;
+  m = (1.0 / static_cast<double>(pts.size())) * m;
+  double sxx = 0, syy = 0, sxy = 0;
+  for (const Vec2& p : pts) {
+    const Vec2 d = p - m;
+    sxx += d.x_m * d.x_m;
+    syy += d.y_m * d.y_m;
+    sxy += d.x_m * d.y_m;
+  }
+  const double angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);  // direction of the line
+  const Vec2 u = unit(angle), n{-u.y_m, u.x_m};
+  double lo = kInf, hi = -kInf, ss = 0.0;
+  for (const Vec2& p : pts) {
+    const double along = dot(p - m, u), across = dot(p - m, n);
+    lo = std::min(lo, along);
+    hi = std::max(hi, along);
+    ss += across * across;
+  }
+  const double rms = std::sqrt(ss / static_cast<double>(pts.size()));
+  if (rms > cfg_.counter_max_residual_m || hi - lo < cfg_.counter_min_span_m) return false;
+  // No breaks along it (legs leave gaps).
+  std::vector<double> along;
+  for (const Vec2& p : pts) along.push_back(dot(p - m, u));
+  std::sort(along.begin(), along.end());
+  for (std::size_t i = 1; i < along.size(); ++i) {
+    if (along[i] - along[i - 1] > 0.06) return false;
+  }
+  if (distance_m) *distance_m = std::abs(dot(m, n));
+  // Remember the face in the map: closer in, the stripe is too short to recognise it again.
+  const Vec2 n_M = unit(X_MR.theta_rad + std::atan2(n.y_m, n.x_m));
+  counter_M_ = std::make_pair(to_world(X_MR, m), n_M);
+  return true;
+}
+
+Command Behavior::drive_to(const Pose2& X_MR, const Pose2& goal, bool final_heading, Command c) const {
+  const Vec2 d = position(goal) - position(X_MR);
+  const double dist = norm(d);
+  c.drive = true;
+  const double e = wrap_angle(heading(position(X_MR), position(goal)) - X_MR.theta_rad);
+  if (dist > cfg_.position_tolerance_m && !(dist < 0.12 && std::abs(e) > 1.2)) {
+    if (std::abs(e) > 0.3) {
+      c.v_mps = 0.0;
+    } else {
+      c.v_mps = std::min({cfg_.max_speed_mps, 0.6 * dist + 0.02, std::sqrt(2.0 * cfg_.accel_mps2 * dist)});
+      if (clearance_ahead_m() < cfg_.stop_clearance_m) c.v_mps = 0.0;
+    }
+    c.omega_radps = clamp_abs(2.0 * e, cfg_.max_omega_radps);
+    return c;
+  }
+  if (final_heading) {
+    const double eh = wrap_angle(goal.theta_rad - X_MR.theta_rad);
+    if (std::abs(eh) > cfg_.heading_tolerance_rad) {
+      double w = clamp_abs(1.5 * eh, cfg_.max_omega_radps);
+      if (std::abs(w) < 0.1) w = eh > 0 ? 0.1 : -0.1;
+      c.omega_radps = w;
+      return c;
+    }
+  }
+  c.drive = false;  // arrived: the caller decides what follows (and sends the zero)
+  return c;
+}
+
+Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
+  c.drive = true;
+  c.head_pan_rad = 0.0;
+  double counter_m = kInf;
+  bool counter = counter_ahead(X_MR, &counter_m);
+  if (!counter && counter_M_) {
+    counter = true;
+    counter_m = std::abs(dot(position(X_MR) - counter_M_->first, counter_M_->second));
+  }
+  const std::optional<Vec2> front = front_person_R(X_MR);
+  const double to_pos = norm(position(pos_) - position(X_MR));
+  if (!front) {
+    // Nobody ahead: move up toward the point of service (the counter's smooth face ends it).
+    if (to_pos <= cfg_.at_head_radius_m || (counter && counter_m <= 0.52)) {
+      people_ahead_ = 0;
+      set_state(State::kAtHead, "at the head of the line", now_s);
+      c.v_mps = c.omega_radps = 0.0;
+      return c;
+    }
+    // Toward the nearest person remembered ahead (curved lines), else the point of service.
+    Pose2 target{pos_.x_m, pos_.y_m, wrap_angle(pos_.theta_rad + kPi)};
+    double best_d = kInf;
+    for (const Track& t : tracks_) {
+      if (t.hits < 2 || t.bystander || now_s - t.last_seen_s > 5.0) continue;
+      const Vec2 p = position(t.person.pose);
+      const double d = norm(p - position(X_MR));
+      if (norm(p - position(pos_)) < to_pos - 0.3 && d < best_d) {
+        best_d = d;
+        const Vec2 stop = p + ps_.radius_m(0.0) * unit(heading(p, position(X_MR)));
+        target = {stop.x_m, stop.y_m, 0.0};
+      }
+    }
+    Command d = drive_to(X_MR, target, false, c);
+    if (!d.drive && best_d == kInf) {
+      people_ahead_ = 0;
+      set_state(State::kAtHead, "at the head of the line", now_s);
+    }
+    d.drive = true;
+    return d;
+  }
+  // The one in front: keep the chain connected.
+  const Vec2 f_M = to_world(X_MR, *front);
+  const double c_m = norm(*front) + kLegRadiusM;  // centre to centre
+  Pose2 front_pose{f_M.x_m, f_M.y_m, heading(f_M, position(pos_))};  // default: faces the counter
+  double best = 0.6;
+  for (const Track& t : tracks_) {
+    const double d = norm(position(t.person.pose) - f_M);
+    if (d < best && t.person.orientation_confidence >= rules_.min_orientation_confidence) {
+      best = d;
+      front_pose.theta_rad = t.person.pose.theta_rad;
+    }
+  }
+  const Spacing sp = chain_spacing(ps_, front_pose, X_MR);
+  const double target = sp.at(cfg_.join_fraction);
+  const double bearing = std::atan2(front->y_m, front->x_m);
+  c.omega_radps = std::abs(bearing) > 0.08 ? clamp_abs(1.5 * bearing, cfg_.max_omega_radps) : 0.0;
+  if (c_m > target + cfg_.move_up_deadband_m || (moving_up_ && c_m > target + 0.02)) {
+    moving_up_ = true;
+    backing_ = false;
+    c.v_mps = std::min(cfg_.max_speed_mps, 0.8 * (c_m - target) + 0.02);
+    if (std::abs(bearing) > 0.4 || clearance_ahead_m() < cfg_.stop_clearance_m) c.v_mps = 0.0;
+  } else if (c_m < sp.closest_m - cfg_.back_off_margin_m || (backing_ && c_m < target - 0.05)) {
+    backing_ = true;
+    moving_up_ = false;
+    c.v_mps = clearance_behind_m() > 0.25 ? -std::min(0.1, cfg_.max_speed_mps) : 0.0;
+  } else {
+    moving_up_ = backing_ = false;
+    c.v_mps = 0.0;
+  }
+  // Beyond the paper: is the one in front really in line? Still while the line ahead moves on.
+  if (!cfg_.paper_mode) {
+    if (!front_last_M_ || norm(f_M - *front_last_M_) > 0.15) {
+      front_last_M_ = f_M;
+      front_still_since_s_ = now_s;
+      asked_s_.reset();
+    }
+    const Track* ahead = nullptr;
+    const double f_to_pos = norm(f_M - position(pos_));
+    for (const Track& t : tracks_) {
+      if (t.hits < 2 || t.bystander || now_s - t.last_seen_s > 3.0) continue;
+      const Vec2 p = position(t.person.pose);
+      if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos) continue;
+      if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
+    }
+    bool line_left_them = false;
+    if (ahead && ahead->last_moved_s > *front_still_since_s_) {
+      const Spacing g = chain_spacing(ps_, ahead->person.pose, front_pose);
+      line_left_them = norm(position(ahead->person.pose) - f_M) > g.farthest_m + rules_.spacing_tolerance_m;
+    } else if (!ahead) {
+      // Nobody seen ahead of them and the point of service is free, yet they stay.
+      line_left_them = f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m;
+    }
+    if (line_left_them && now_s - *front_still_since_s_ > cfg_.stall_s) {
+      if (!asked_s_) {
+        asked_s_ = now_s;
+        c.say = kAskText;
+        detail_ = "the person in front does not move up: asking whether they are in line";
+      } else if (now_s - *asked_s_ > cfg_.answer_wait_s) {
+        // Not in line: join behind the one ahead of them, going round them on the observing side.
+        for (Track& t : tracks_) {
+          if (norm(position(t.person.pose) - f_M) < 0.6) t.bystander = true;
+        }
+        // Behind the one ahead of them, or at the head when nobody is.
+        JoinPlan j;
+        if (ahead) {
+          j = join_behind(ps_, ahead->person, heading(position(ahead->person.pose), f_M), cfg_.join_fraction);
+        } else {
+          j.pose = {pos_.x_m, pos_.y_m, wrap_angle(pos_.theta_rad + kPi)};
+        }
+        const double dir = heading(position(j.pose), f_M);
+        const int side = side_ == 0 ? 1 : side_;
+        const Vec2 off = 0.9 * unit(dir + side * 0.5 * kPi);
+        waypoints_ = {{X_MR.x_m + off.x_m, X_MR.y_m + off.y_m, 0.0},
+                      {j.pose.x_m + off.x_m, j.pose.y_m + off.y_m, 0.0}};
+        goal_ = j.pose;
+        goal_final_heading_ = true;
+        committed_ = true;
+        phase_ = Phase::kDrive;
+        view_.join_pose = j.pose;
+        ++replans_;
+        set_state(State::kJoining, "the person in front is not in line: joining behind the next", now_s);
+        c.v_mps = c.omega_radps = 0.0;
+        return c;
+      }
+    }
+  }
+  // People ahead: the one in front, plus those seen further ahead lately.
+  int ahead_count = 1;
+  for (const Track& t : tracks_) {
+    if (t.hits < 2 || t.bystander || now_s - t.last_seen_s > 2.0) continue;
+    const Vec2 p = position(t.person.pose);
+    if (norm(p - f_M) > 0.4 && norm(p - position(pos_)) < norm(f_M - position(pos_))) ++ahead_count;
+  }
+  people_ahead_ = ahead_count;
+  return c;
+}
+
+Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving) {
+  Command c;
+  last_pan_ = head_pan_rad;
+  if (pending_say_) {
+    c.say = pending_say_;
+    pending_say_.reset();
+  }
+  switch (state_) {
+    case State::kIdle:
+    case State::kLeft:
+      return c;
+    case State::kCancelled:
+    case State::kFailed:
+    case State::kAtHead:
+      c.drive = state_ == State::kAtHead || now_s - state_since_s_ < 1.0;  // a few zeros, then quiet
+      return c;
+    default:
+      break;
+  }
+  if (!have_pose_) {
+    have_pose_ = true;
+    if (side_ == 0) {
+      const double s = cross(unit(pos_.theta_rad), position(X_MR) - position(pos_));
+      side_ = s >= 0.0 ? 1 : -1;
+    }
+    if (state_ == State::kApproaching) {
+      const Vec2 o = position(pos_) + cfg_.observe_offset_m * unit(pos_.theta_rad + side_ * 0.5 * kPi);
+      goal_ = {o.x_m, o.y_m, heading(o, position(pos_))};  // facing across the line, toward it
+      goal_final_heading_ = true;
+      look_target_ = position(pos_) + 0.45 * unit(pos_.theta_rad);
+      phase_ = Phase::kDrive;
+    }
+  }
+  if (bumped_ && state_ != State::kInLine) {
+    c.drive = true;  // stand still while a panel is pressed
+    return c;
+  }
+
+  if (state_ == State::kInLine) {
+    c = in_line_step(now_s, X_MR, c);
+    if (!c.say && pending_say_) c.say = pending_say_;
+    return c;
+  }
+
+  if (phase_ == Phase::kLook) {
+    c.drive = true;
+    const double pan = wrap_angle(heading(position(X_MR), look_target_) - X_MR.theta_rad);
+    c.head_pan_rad = pan;
+    if (look_ready_s_ < 0.0 && !head_moving && std::abs(wrap_angle(head_pan_rad - pan)) < 0.06) {
+      look_ready_s_ = now_s + cfg_.head_settle_s;
+    }
+    if (look_frames_ >= cfg_.look_frames || now_s - look_started_s_ > cfg_.look_timeout_s) {
+      phase_ = Phase::kDrive;
+      evaluate(now_s, X_MR);
+    }
+    return c;
+  }
+
+  // Driving: toward the current waypoint or goal, the head on what matters next.
+  const bool detour = !waypoints_.empty();
+  const Pose2 target = detour ? waypoints_.front() : goal_;
+  if (state_ == State::kJoining) {
+    c.head_pan_rad = wrap_angle(heading(position(X_MR), position(goal_)) - X_MR.theta_rad);
+    if (norm(position(goal_) - position(X_MR)) < 0.5) c.head_pan_rad = 0.0;
+    // Beyond the paper: keep watching the spot while entering; someone there -> look again.
+    if (!cfg_.paper_mode && committed_ && !detour && spot_taken(goal_)) {
+      ++replans_;
+      committed_ = false;
+      look_for_commit_ = false;
+      view_.join_pose.reset();
+      begin_look(position(goal_), now_s);
+      detail_ = "someone took the spot: looking again";
+      c.drive = true;
+      return c;
+    }
+  } else if (state_ == State::kSearching || state_ == State::kApproaching) {
+    c.head_pan_rad = wrap_angle(heading(position(X_MR), look_target_) - X_MR.theta_rad);
+  }
+  Command d = drive_to(X_MR, target, detour ? false : goal_final_heading_, c);
+  if (d.drive) {
+    if (d.v_mps == 0.0 && d.omega_radps == 0.0 && clearance_ahead_m() < cfg_.stop_clearance_m) {
+      if (!blocked_since_s_) blocked_since_s_ = now_s;
+    } else {
+      blocked_since_s_.reset();
+    }
+    if (blocked_since_s_ && now_s - *blocked_since_s_ > 3.0 && state_ == State::kJoining) {
+      blocked_since_s_.reset();
+      if (cfg_.paper_mode) {
+        set_state(State::kInLine, "in line (blocked while entering)", now_s);
+      } else {
+        view_.join_pose.reset();
+        begin_look(position(goal_), now_s);
+        detail_ = "blocked while entering: looking again";
+      }
+    }
+    return d;
+  }
+  // Arrived at the waypoint or the goal.
+  d.drive = true;
+  blocked_since_s_.reset();
+  if (detour) {
+    waypoints_.erase(waypoints_.begin());
+    return d;
+  }
+  switch (state_) {
+    case State::kApproaching:
+    case State::kSearching:
+      begin_look(look_target_, now_s);
+      if (state_ == State::kApproaching) set_state(State::kSearching, "looking for the line", now_s);
+      break;
+    case State::kJoining:
+      if (!committed_) {
+        begin_look(position(goal_), now_s);
+        break;
+      }
+      if (view_.members.empty() && norm(position(goal_) - position(pos_)) < 0.05) {
+        people_ahead_ = 0;
+        set_state(State::kAtHead, "at the head of the line (nobody was in line)", now_s);
+      } else {
+        moving_up_ = backing_ = false;
+        front_last_M_.reset();
+        set_state(State::kInLine, "in line behind " + std::to_string(view_.members.size()), now_s);
+      }
+      break;
+    case State::kLeaving:
+      set_state(State::kLeft, "left the line", now_s);
+      break;
+    default:
+      break;
+  }
+  return d;
+}
+
+// --- PoseHistory ---
+
+void PoseHistory::add(double t_s, const Pose2& X_MR) {
+  if (!poses_.empty() && t_s < poses_.back().first) poses_.clear();  // time went back: restart
+  poses_.emplace_back(t_s, X_MR);
+  while (poses_.size() > 2 && poses_.front().first < t_s - keep_s_) poses_.erase(poses_.begin());
+}
+
+std::optional<Pose2> PoseHistory::at(double t_s) const {
+  if (poses_.empty()) return std::nullopt;
+  if (t_s <= poses_.front().first) return poses_.front().second;
+  if (t_s >= poses_.back().first) return poses_.back().second;
+  for (std::size_t i = 1; i < poses_.size(); ++i) {
+    if (poses_[i].first >= t_s) {
+      const auto& [t0, a] = poses_[i - 1];
+      const auto& [t1, b] = poses_[i];
+      const double w = t1 > t0 ? (t_s - t0) / (t1 - t0) : 1.0;
+      return Pose2{a.x_m + w * (b.x_m - a.x_m), a.y_m + w * (b.y_m - a.y_m),
+                   wrap_angle(a.theta_rad + w * wrap_angle(b.theta_rad - a.theta_rad))};
+    }
+  }
+  return poses_.back().second;
+}
+
+}  // namespace lineup::line

@@ -1,0 +1,388 @@
+// The stand_in_line state machine (components/stand_in_line/lib) on synthetic inputs: the robot's
+// pose integrated from its own commands, people placed by hand and seen through the test-only
+// fake detector, range points given directly. No DDS, no simulator.
+#include <catch2/catch.hpp>
+
+#include <lineup/stand_in_line/behavior.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "support/fake_detector.hpp"
+
+using namespace lineup::line;
+using lineup::line::testing::FakeDetector;
+using lineup::line::testing::FakeDetectorConfig;
+using lineup::line::testing::TruePerson;
+
+namespace {
+
+// Counter to the east of the origin; the line forms toward -x.
+const Pose2 kPos{0.0, 0.0, kPi};
+
+FakeDetectorConfig exact_detector() {
+  FakeDetectorConfig c;
+  c.miss_probability = 0.0;
+  c.position_sigma_m = 0.0;
+  c.position_sigma_per_m = 0.0;
+  c.orientation_sigma_side_rad = 0.0;
+  c.orientation_sigma_back_rad = 0.0;
+  return c;
+}
+
+// Integrates the robot's commands, moves the head, feeds the camera at 5 Hz.
+struct Rig {
+  Behavior b;
+  Pose2 robot;
+  double pan = 0.0, pan_cmd = 0.0;
+  double t = 0.0;
+  std::vector<TruePerson> people;
+  FakeDetector detector;
+  std::vector<std::string> said;
+  int frames = 0;
+  std::function<RangePoints(const Rig&)> ranges;  // optional
+
+  Rig(BehaviorConfig cfg, Pose2 start, FakeDetectorConfig det = exact_detector())
+      : b(cfg), robot(start), detector(det, 7) {}
+
+  void tick(double dt = 0.05) {
+    const bool moving = std::abs(pan - pan_cmd) > 1e-3;
+    if (ranges) b.on_ranges(ranges(*this));
+    const Command c = b.step(t, robot, pan, moving);
+    if (c.head_pan_rad) pan_cmd = *c.head_pan_rad;
+    if (c.say) said.push_back(*c.say);
+    const double v = c.drive ? c.v_mps : 0.0, w = c.drive ? c.omega_radps : 0.0;
+    REQUIRE(std::abs(v) <= b.config().max_speed_mps + 1e-9);
+    robot.x_m += v * dt * std::cos(robot.theta_rad + 0.5 * w * dt);
+    robot.y_m += v * dt * std::sin(robot.theta_rad + 0.5 * w * dt);
+    robot.theta_rad = wrap_angle(robot.theta_rad + w * dt);
+    const double step = 1.5 * dt;
+    pan += std::clamp(pan_cmd - pan, -step, step);
+    t += dt;
+    if (std::getenv("LINE_DEBUG") && frames % 20 == 0) {
+      std::printf("t %6.2f %-11s (%.2f, %.2f, %.2f) pan %.2f v %.2f w %.2f: %s\n", t, to_string(b.state()), robot.x_m,
+                  robot.y_m, robot.theta_rad, pan, v, w, b.detail().c_str());
+    }
+    if (++frames % 4 == 0) {
+      const auto seen = detector.detect(people, robot, pan);
+      b.on_people(t, robot, pan, seen);
+    }
+  }
+  bool run_until(const std::function<bool()>& pred, double max_s) {
+    const double end = t + max_s;
+    while (t < end) {
+      if (pred()) return true;
+      tick();
+    }
+    return pred();
+  }
+  bool run_until_state(State s, double max_s) {
+    return run_until([&] { return b.state() == s; }, max_s);
+  }
+};
+
+std::vector<TruePerson> straight_line(int n, double gap, double x0 = 0.0) {
+  std::vector<TruePerson> v;
+  for (int i = 0; i < n; ++i) v.push_back({{x0 - gap * i, 0.0, 0.0}, static_cast<std::uint32_t>(i + 1)});
+  return v;
+}
+
+BehaviorConfig mode(bool paper) {
+  BehaviorConfig c;
+  c.paper_mode = paper;
+  return c;
+}
+
+// Range points of people's legs (two circles each) for the laser stripe, by ray casting.
+RangePoints legs_in_front(const Pose2& robot, const std::vector<TruePerson>& people) {
+  RangePoints r;
+  r.laser_valid = r.sonar_valid = true;
+  const Vec2 mount = to_world(robot, {0.28, 0.0});
+  for (int i = 0; i < 64; ++i) {
+    const double a = robot.theta_rad - 0.2618 + 0.5236 * i / 63.0;
+    double best = 4.0;
+    for (const auto& p : people) {
+      for (double side : {-0.1, 0.1}) {
+        const Vec2 c = position(p.pose) + side * unit(p.pose.theta_rad + 0.5 * kPi);
+        const Vec2 oc = mount - c;
+        const double bq = dot(oc, unit(a)), cq = dot(oc, oc) - 0.07 * 0.07, disc = bq * bq - cq;
+        if (disc >= 0.0 && -bq - std::sqrt(disc) > 0.0) best = std::min(best, -bq - std::sqrt(disc));
+      }
+    }
+    if (best < 4.0) r.laser_R.push_back(to_body(robot, mount + best * unit(a)));
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("behaviour: approaches the observation point 1.5 m beside the point of service, on its side",
+          "[behavior]") {
+  Rig rig(mode(false), {-4.0, -3.0, 0.0});
+  rig.b.start(kPos, 0.0);
+  CHECK(rig.b.state() == State::kApproaching);
+  REQUIRE(rig.run_until([&] { return rig.b.state() != State::kApproaching; }, 120.0));
+  // Arrived on the robot's side (south of the line's axis), facing across the line.
+  CHECK(rig.robot.x_m == Approx(0.0).margin(0.08));
+  CHECK(rig.robot.y_m == Approx(-1.5).margin(0.08));
+  CHECK(wrap_angle(rig.robot.theta_rad - kPi / 2) == Approx(0.0).margin(0.08));
+  // The same from the other side: the north.
+  Rig north(mode(false), {-4.0, 3.0, 0.0});
+  north.b.start(kPos, 0.0);
+  REQUIRE(north.run_until([&] { return north.b.state() != State::kApproaching; }, 120.0));
+  CHECK(north.robot.y_m == Approx(1.5).margin(0.08));
+}
+
+TEST_CASE("behaviour: nobody at the point of service: takes the head of the line", "[behavior]") {
+  for (bool paper : {true, false}) {
+    Rig rig(mode(paper), {0.0, -1.5, kPi / 2});
+    rig.b.start(kPos, 0.0);
+    REQUIRE(rig.run_until_state(State::kJoining, 20.0));
+    CHECK(rig.b.line().members.empty());
+    REQUIRE(rig.run_until_state(State::kAtHead, 60.0));
+    CHECK(norm(position(rig.robot) - position(kPos)) < 0.08);
+    CHECK(std::abs(wrap_angle(rig.robot.theta_rad)) < 0.08);  // facing the counter
+    CHECK(rig.b.people_ahead() == 0);
+  }
+}
+
+TEST_CASE("behaviour: a short line in view: joins behind the last at the mean spacing", "[behavior]") {
+  for (bool paper : {true, false}) {
+    INFO("paper_mode " << paper);
+    Rig rig(mode(paper), {0.0, -1.5, kPi / 2});
+    rig.people = straight_line(2, 0.8);  // at x 0 and -0.8
+    rig.b.start(kPos, 0.0);
+    REQUIRE(rig.run_until_state(State::kInLine, 120.0));
+    REQUIRE(rig.b.line().members.size() == 2);
+    // Behind the second person (x = -0.8), at 0.85 m (0.40 back + 0.65 front, mean), facing them.
+    CHECK(rig.robot.x_m == Approx(-1.65).margin(0.08));
+    CHECK(rig.robot.y_m == Approx(0.0).margin(0.08));
+    CHECK(std::abs(wrap_angle(rig.robot.theta_rad)) < 0.1);
+    CHECK(rig.b.people_ahead() == 2);
+  }
+}
+
+TEST_CASE("behaviour: a long line: moves down it, looking, until the gap opens", "[behavior]") {
+  for (bool paper : {true, false}) {
+    INFO("paper_mode " << paper);
+    Rig rig(mode(paper), {0.0, -1.5, kPi / 2}, FakeDetectorConfig{});  // with noise
+    rig.people = straight_line(5, 0.9);
+    // Someone 2 m behind the last: not in line (the gap exceeds the farthest spacing).
+    rig.people.push_back({{-3.6 - 2.0, 0.0, 0.0}, 9});
+    rig.b.start(kPos, 0.0);
+    bool searched = false;
+    REQUIRE(rig.run_until(
+        [&] {
+          searched = searched || rig.b.state() == State::kSearching;
+          return rig.b.state() == State::kInLine;
+        },
+        300.0));
+    CHECK(searched);
+    CHECK(rig.b.line().members.size() == 5);
+    // Behind the fifth (x = -3.6): 0.85 m further.
+    CHECK(rig.robot.x_m == Approx(-4.45).margin(0.15));
+    CHECK(rig.robot.y_m == Approx(0.0).margin(0.15));
+  }
+}
+
+TEST_CASE("behaviour: a curved line: follows the local direction of the last two", "[behavior][curved]") {
+  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+  Vec2 p{0, 0};
+  double dir = kPi;
+  for (int i = 0; i < 4; ++i) {
+    rig.people.push_back({{p.x_m, p.y_m, wrap_angle(dir + kPi)}, static_cast<std::uint32_t>(i + 1)});
+    dir -= 0.35;  // bends left seen from the counter (toward -y)... away from the robot's side? no: toward it
+    p = p + 0.85 * unit(dir);
+  }
+  rig.b.start(kPos, 0.0);
+  REQUIRE(rig.run_until_state(State::kInLine, 300.0));
+  REQUIRE(rig.b.line().members.size() == 4);
+  const Vec2 last = position(rig.people.back().pose), prev = position(rig.people[2].pose);
+  const double local = heading(prev, last);
+  const Vec2 expect = last + 0.85 * unit(local);
+  CHECK(norm(position(rig.robot) - expect) < 0.2);
+}
+
+TEST_CASE("behaviour: a late joiner takes the spot: re-plans behind them (not in paper mode)",
+          "[behavior][late_joiner]") {
+  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+  rig.people = straight_line(2, 0.8);
+  rig.b.start(kPos, 0.0);
+  REQUIRE(rig.run_until_state(State::kJoining, 60.0));
+  // While the robot looks at or enters the spot, someone steps in behind the second person.
+  rig.people.push_back({{-1.65, 0.0, 0.0}, 3});
+  REQUIRE(rig.run_until_state(State::kInLine, 200.0));
+  CHECK(rig.b.line().members.size() == 3);
+  CHECK(rig.robot.x_m == Approx(-2.5).margin(0.12));  // behind the joiner, not in their place
+  CHECK(rig.b.replans() >= 1);
+}
+
+TEST_CASE("behaviour: paper mode does not look again before entering", "[behavior][late_joiner]") {
+  Rig rig(mode(true), {0.0, -1.5, kPi / 2});
+  rig.people = straight_line(2, 0.8);
+  rig.b.start(kPos, 0.0);
+  REQUIRE(rig.run_until_state(State::kJoining, 60.0));
+  rig.people.push_back({{-1.65, 0.0, 0.0}, 3});
+  REQUIRE(rig.run_until([&] { return rig.b.state() == State::kInLine; }, 120.0));
+  CHECK(rig.b.line().members.size() == 2);  // it never saw the joiner as in line
+  CHECK(rig.b.replans() == 0);
+}
+
+TEST_CASE("behaviour: does not queue behind a bystander who turned away off the line", "[behavior][bystander]") {
+  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+  rig.people = straight_line(2, 0.8);
+  // 0.7 m behind the second and 0.45 m toward the robot's side, facing out (south).
+  rig.people.push_back({{-1.5, -0.45, -kPi / 2}, 5});
+  rig.b.start(kPos, 0.0);
+  REQUIRE(rig.run_until_state(State::kJoining, 80.0));
+  CHECK(rig.b.line().members.size() == 2);
+}
+
+TEST_CASE("behaviour in line: moves up when the gap opens, backs off when crowded, holds otherwise",
+          "[behavior][in_line]") {
+  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+  rig.people = straight_line(1, 0.8);
+  rig.b.start(kPos, 0.0);
+  REQUIRE(rig.run_until_state(State::kJoining, 60.0));
+  rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+  REQUIRE(rig.run_until_state(State::kInLine, 120.0));
+  const double x0 = rig.robot.x_m;
+  CHECK(x0 == Approx(-0.85).margin(0.08));
+  rig.run_until([] { return false; }, 3.0);
+  CHECK(rig.robot.x_m == Approx(x0).margin(0.03));  // holds
+  // The person in front steps forward by 0.6 m: the robot moves up to keep the spacing.
+  rig.people[0].pose.x_m += 0.6;
+  rig.run_until([] { return false; }, 10.0);
+  CHECK(rig.robot.x_m == Approx(x0 + 0.6).margin(0.1));
+  // ... and backs into the robot's space: it backs off (rear sonar clear).
+  rig.ranges = [](const Rig& r) {
+    RangePoints p = legs_in_front(r.robot, r.people);
+    p.sonar_R.push_back({-3.0, 0.0});
+    return p;
+  };
+  rig.people[0].pose.x_m -= 0.3;
+  rig.run_until([] { return false; }, 10.0);
+  const double gap = rig.people[0].pose.x_m - rig.robot.x_m;
+  CHECK(gap > 0.65);
+  CHECK(gap < 1.05);
+  CHECK(rig.b.state() == State::kInLine);
+}
+
+TEST_CASE("behaviour in line: the counter's smooth laser profile ends the line (AT_HEAD)", "[behavior][counter]") {
+  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+  rig.people = straight_line(1, 0.8);
+  rig.b.start(kPos, 0.0);
+  rig.ranges = [](const Rig& r) {
+    if (!r.people.empty()) return legs_in_front(r.robot, r.people);
+    // A flat counter face at x = 0.5 (the point of service is 0.5 m from it).
+    RangePoints p;
+    p.laser_valid = p.sonar_valid = true;
+    const Vec2 mount = to_world(r.robot, {0.28, 0.0});
+    for (int i = 0; i < 64; ++i) {
+      const double a = r.robot.theta_rad - 0.2618 + 0.5236 * i / 63.0;
+      const double t = (0.5 - mount.x_m) / std::cos(a);
+      if (t > 0 && t < 4.0) p.laser_R.push_back(to_body(r.robot, mount + t * unit(a)));
+    }
+    return p;
+  };
+  REQUIRE(rig.run_until_state(State::kInLine, 120.0));
+  CHECK(rig.b.state() == State::kInLine);
+  rig.people.clear();  // served, gone
+  REQUIRE(rig.run_until_state(State::kAtHead, 60.0));
+  CHECK(norm(position(rig.robot) - position(kPos)) < 0.2);
+  CHECK(rig.b.people_ahead() == 0);
+  // LEAVE: steps out of the line.
+  rig.b.leave(rig.t);
+  REQUIRE(rig.run_until_state(State::kLeft, 60.0));
+  CHECK(norm(position(rig.robot) - position(kPos)) > 1.0);
+}
+
+TEST_CASE("behaviour in line: legs are not the counter", "[behavior][counter]") {
+  Rig rig(mode(false), {-0.85, 0.0, 0.0});
+  rig.people = straight_line(1, 0.8);
+  const RangePoints legs = legs_in_front(rig.robot, rig.people);
+  REQUIRE(legs.laser_R.size() > 10);
+  rig.b.start(kPos, 0.0);
+  rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+  REQUIRE(rig.run_until_state(State::kInLine, 120.0));
+  rig.run_until([] { return false; }, 5.0);
+  CHECK(rig.b.state() == State::kInLine);
+}
+
+TEST_CASE("behaviour in line: asks the one in front who stays still while the line moves on",
+          "[behavior][bystander]") {
+  for (bool paper : {false, true}) {
+    INFO("paper_mode " << paper);
+    BehaviorConfig cfg = mode(paper);
+    cfg.stall_s = 5.0;
+    cfg.answer_wait_s = 4.0;
+    Rig rig(cfg, {0.0, -1.5, kPi / 2});
+    rig.people = straight_line(3, 0.8);
+    rig.b.start(kPos, 0.0);
+    rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+    REQUIRE(rig.run_until_state(State::kInLine, 200.0));
+    const double x0 = rig.robot.x_m;
+    CHECK(x0 == Approx(-2.45).margin(0.1));
+    // The head is served and leaves, the second moves up (a little aside, so the camera sees them
+    // past the third); the third stands still: not in line after all.
+    rig.people[0].pose = {1.0, 2.0, 0.0};
+    rig.people[1].pose = {0.0, 0.45, 0.0};
+    rig.run_until([&] { return rig.b.state() != State::kInLine; }, 40.0);
+    if (paper) {
+      CHECK(rig.said.empty());
+      CHECK(rig.b.state() == State::kInLine);
+      CHECK(rig.robot.x_m == Approx(x0).margin(0.05));
+    } else {
+      REQUIRE(rig.said.size() == 1);
+      CHECK(rig.said[0] == "Excuse me, are you in line?");
+      CHECK(rig.b.state() == State::kJoining);
+      CHECK(rig.b.detail() == "the person in front is not in line: joining behind the next");
+      // It goes round them and joins behind the one who moved up.
+      REQUIRE(rig.run_until_state(State::kInLine, 120.0));
+      const Vec2 g = position(rig.people[1].pose), f = position(rig.people[2].pose);
+      const Vec2 expect = g + 0.85 * unit(heading(g, f));  // behind them, toward the bystander
+      CHECK(norm(position(rig.robot) - expect) < 0.2);
+      CHECK(rig.b.replans() == 1);
+    }
+  }
+}
+
+TEST_CASE("behaviour: cancel stops at once", "[behavior]") {
+  Rig rig(mode(false), {-4.0, -3.0, 0.0});
+  rig.b.start(kPos, 0.0);
+  rig.run_until([] { return false; }, 3.0);
+  rig.b.cancel(rig.t);
+  const Command c = rig.b.step(rig.t, rig.robot, 0.0, false);
+  CHECK(rig.b.state() == State::kCancelled);
+  CHECK(c.v_mps == 0.0);
+  CHECK(c.omega_radps == 0.0);
+}
+
+TEST_CASE("behaviour: bad settings are refused, naming the field", "[behavior][config]") {
+  BehaviorConfig c;
+  c.max_speed_mps = 0.0;
+  CHECK_THROWS_WITH(Behavior(c), "stand_in_line: max_speed_mps: must be in (0, 1]");
+  c = {};
+  c.join_fraction = 1.5;
+  CHECK_THROWS_WITH(Behavior(c), "stand_in_line: join_fraction: must be in [0, 1]");
+  c = {};
+  c.observe_side = 2;
+  CHECK_THROWS_WITH(Behavior(c), "stand_in_line: observe_side: must be -1, 0 or 1");
+}
+
+TEST_CASE("pose history: interpolates between samples, nearest at the ends", "[behavior]") {
+  PoseHistory h(2.0);
+  CHECK_FALSE(h.at(0.0).has_value());
+  h.add(1.0, {0.0, 0.0, 3.0});
+  h.add(2.0, {1.0, 2.0, -3.0});  // across +-pi
+  const Pose2 mid = *h.at(1.5);
+  CHECK(mid.x_m == Approx(0.5));
+  CHECK(mid.y_m == Approx(1.0));
+  CHECK(std::abs(wrap_angle(mid.theta_rad - kPi)) < 1e-9);
+  CHECK(h.at(0.0)->x_m == 0.0);
+  CHECK(h.at(5.0)->x_m == 1.0);
+}
