@@ -29,25 +29,15 @@ TEST_CASE("level frame to robot frame agrees with the simulator's camera model",
   const double baseline = 0.12;
   for (const auto& [mount_fwd, mount_up, lateral, pan_x] :
        {std::tuple{0.0, 0.0, 0.0, 0.0}, std::tuple{0.05, 0.08, -0.02, 0.10}}) {
-    lr::StereoMount sm;
-    sm.pan_axis_x_m = pan_x;
-    sm.pan_axis_y_m = -0.03;
-    sm.tilt_axis_z_m = 1.25;
-    sm.camera_forward_m = mount_fwd;
-    sm.camera_up_m = mount_up;
-    pd::HeadMount m;
-    m.pan_axis_x_m = pan_x;
-    m.pan_axis_y_m = -0.03;
-    m.tilt_axis_z_m = 1.25;
-    m.camera_forward_m = mount_fwd;
-    m.camera_up_m = mount_up;
-    m.camera_lateral_m = lateral;
+    const pd::HeadMount m{pan_x, -0.03, 1.25, mount_fwd, lateral, mount_up};
+    const lr::StereoMount sm{m.pan_axis_x_m, m.pan_axis_y_m, m.tilt_axis_z_m,
+                             m.camera_forward_m, m.camera_up_m};
     for (double pan : {0.0, 0.4, -1.2, 2.5}) {
       for (double tilt : {0.0, 0.2, -0.3}) {
         // The simulator has no lateral offset of the pair: move its pan axis instead.
         lr::StereoMount sm2 = sm;
         sm2.pan_axis_x_m = pan_x - std::sin(pan) * lateral;
-        sm2.pan_axis_y_m = -0.03 + std::cos(pan) * lateral;
+        sm2.pan_axis_y_m = m.pan_axis_y_m + std::cos(pan) * lateral;
         const lr::Transform3 X_RC = lr::left_camera_in_world(sm2, baseline, {0.0, 0.0, 0.0},
                                                              lr::HeadState{pan, tilt});
         const pd::CameraLevel level = pd::camera_level(m, {pan, tilt}, baseline);
