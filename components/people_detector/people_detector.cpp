@@ -6,11 +6,13 @@
 // |-------------------|-----|-------------------|--------|--------------------------|-------|
 // | camera/stereo     | in  | msg::StereoFrame  | sensor | as the camera (5 Hz sim) | rectified mono8 pair + calibration; only the newest pending frame is kept |
 // | head/state        | in  | msg::PanTiltState | state  | as the head (20 Hz)      | pan/tilt, rad; interpolated at the frame's stamp |
+// | base/odom         | in  | msg::Odometry     | sensor | as the base (50 Hz)      | optional: the base's motion between frames is taken out of the tracks |
 // | people/detections | out | msg::People       | sensor | one per processed frame  | frame "base" (x forward, y left, z up), m, rad; nearest first |
 //
 // Parameters: every DetectorConfig field (detector_params.hpp), the head mount (pan_axis_x_m,
 // pan_axis_y_m, tilt_axis_z_m, camera_forward_m, camera_lateral_m, camera_up_m), tracking
-// (track_gate_m, track_max_missed), side_view_deg, default_pan_deg, default_tilt_deg,
+// (track_gate_m, track_max_missed; base/odom, when published, takes the base's own motion out),
+// side_view_deg, default_pan_deg, default_tilt_deg,
 // head_state_max_age_s, frame_id, log_every_s.
 //
 // Processing runs on the executor after the sample callback returns (Context::post): a frame
@@ -70,6 +72,11 @@ struct HeadSample {
   pd::HeadAngles angles;
 };
 
+struct OdomSample {
+  std::uint64_t stamp_ns = 0;
+  double x_m = 0.0, y_m = 0.0, theta_rad = 0.0;  // base pose in the odometry frame
+};
+
 class PeopleDetector final : public lineup::Component {
  public:
   void on_configure(lineup::Context& ctx) override {
@@ -101,12 +108,14 @@ class PeopleDetector final : public lineup::Component {
                                [this](const msg::StereoFrame& f) { on_frame(f); });
     head_sub_ = ctx.subscribe(topics::kHeadState,
                               [this](const msg::PanTiltState& h) { on_head(h); });
+    odom_sub_ = ctx.subscribe(topics::kBaseOdom, [this](const msg::Odometry& o) { on_odom(o); });
   }
   void on_activate() override { active_ = true; }
   void on_deactivate() override {
     active_ = false;
     has_pending_ = false;
     tracker_->reset();
+    last_odom_.reset();
   }
   void on_cleanup() override {
     ctx_->log().info(
@@ -116,6 +125,7 @@ class PeopleDetector final : public lineup::Component {
         bad_head_.count(), nonfinite_.count());
     frame_sub_.reset();
     head_sub_.reset();
+    odom_sub_.reset();
     pub_.reset();
   }
 
@@ -170,6 +180,50 @@ class PeopleDetector final : public lineup::Component {
     if (!heads_.empty() && s.stamp_ns < heads_.back().stamp_ns) heads_.clear();  // time reset
     heads_.push_back(s);
     while (heads_.size() > 64) heads_.pop_front();
+  }
+
+  void on_odom(const msg::Odometry& o) {
+    const auto& p = o.pose();
+    if (!std::isfinite(p.x_m()) || !std::isfinite(p.y_m()) || !std::isfinite(p.theta_rad())) {
+      if (bad_odom_.due(log_every_)) {
+        ctx_->log().warn("{}: sample seq {} dropped: pose not finite ({} so far)",
+                         ctx_->resolve(topics::kBaseOdom.name), o.header().seq(),
+                         bad_odom_.count());
+      }
+      return;
+    }
+    OdomSample s{o.header().stamp_ns(), p.x_m(), p.y_m(), p.theta_rad()};
+    if (!odoms_.empty() && s.stamp_ns < odoms_.back().stamp_ns) odoms_.clear();  // time reset
+    odoms_.push_back(s);
+    while (odoms_.size() > 128) odoms_.pop_front();
+  }
+
+  // The base's odometry pose nearest to time t, if one is within 0.2 s.
+  std::optional<OdomSample> odom_at(std::uint64_t t) const {
+    const OdomSample* best = nullptr;
+    std::uint64_t best_gap = 200'000'000;
+    for (const auto& o : odoms_) {
+      const std::uint64_t gap = t > o.stamp_ns ? t - o.stamp_ns : o.stamp_ns - t;
+      if (gap <= best_gap) {
+        best_gap = gap;
+        best = &o;
+      }
+    }
+    if (best == nullptr) return std::nullopt;
+    return *best;
+  }
+
+  // Carries the tracks into this frame's robot frame by the odometry since the last frame.
+  void take_out_robot_motion(std::uint64_t t) {
+    const std::optional<OdomSample> now = odom_at(t);
+    if (now && last_odom_) {
+      const double dx = now->x_m - last_odom_->x_m, dy = now->y_m - last_odom_->y_m;
+      const double c = std::cos(last_odom_->theta_rad), s = std::sin(last_odom_->theta_rad);
+      tracker_->robot_moved(c * dx + s * dy, -s * dx + c * dy,
+                            std::remainder(now->theta_rad - last_odom_->theta_rad,
+                                           2.0 * 3.14159265358979323846));
+    }
+    last_odom_ = now;
   }
 
   // The head at time t: interpolated between the samples around it, else the nearest one.
@@ -255,6 +309,7 @@ class PeopleDetector final : public lineup::Component {
       people.push_back(pdm);
       positions.push_back(o.r.position);
     }
+    take_out_robot_motion(work_.stamp_ns);
     const auto ids = tracker_->update(positions);
     for (std::size_t i = 0; i < people.size(); ++i) people[i].id(ids[i]);
 
@@ -339,13 +394,15 @@ class PeopleDetector final : public lineup::Component {
   std::chrono::steady_clock::duration log_every_{};
 
   lineup::Publisher<msg::People> pub_;
-  lineup::Subscription frame_sub_, head_sub_;
+  lineup::Subscription frame_sub_, head_sub_, odom_sub_;
   std::deque<HeadSample> heads_;
+  std::deque<OdomSample> odoms_;
+  std::optional<OdomSample> last_odom_;
   pd::FrameInput scratch_, pending_, work_;
   bool has_pending_ = false, posted_ = false, active_ = false;
   std::shared_ptr<int> alive_ = std::make_shared<int>(0);
   std::uint64_t seq_ = 0, received_ = 0, processed_ = 0;
-  Throttled malformed_, behind_, bad_head_, nonfinite_, failed_, no_head_, stale_head_;
+  Throttled malformed_, behind_, bad_head_, bad_odom_, nonfinite_, failed_, no_head_, stale_head_;
 };
 
 }  // namespace vision

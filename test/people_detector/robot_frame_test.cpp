@@ -146,3 +146,27 @@ TEST_CASE("tracker: non-finite positions get id 0 and no track; bad config throw
   CHECK_THROWS_WITH(pd::Tracker(pd::TrackerConfig{nan, 1}), Catch::Contains("gate_m"));
   CHECK_THROWS_WITH(pd::Tracker(pd::TrackerConfig{0.5, -1}), Catch::Contains("max_missed"));
 }
+
+TEST_CASE("tracker: the robot's own motion is taken out before association", "[tracker]") {
+  // Two people standing still; the robot turns by 0.4 rad and steps 0.1 m forward between two
+  // frames, so they seem to move by ~1 m: beyond the gate without the odometry, within it with.
+  const std::vector<pd::FloorPoint> world{{2.5, 0.5}, {3.0, -0.6}};
+  const double x = 0.1, y = 0.0, th = 0.4;
+  std::vector<pd::FloorPoint> seen;
+  for (const auto& p : world) {
+    const double dx = p.x_m - x, dy = p.y_m - y;
+    seen.push_back({std::cos(th) * dx + std::sin(th) * dy, -std::sin(th) * dx + std::cos(th) * dy});
+  }
+  pd::Tracker with(pd::TrackerConfig{0.3, 1}), without(pd::TrackerConfig{0.3, 1});
+  const auto a = with.update(world);
+  without.update(world);
+  with.robot_moved(x, y, th);
+  const auto b = with.update(seen);
+  const auto c = without.update(seen);
+  CHECK(b == a);
+  CHECK(c[0] != a[0]);
+  CHECK(c[1] != a[1]);
+  // Non-finite motion changes nothing.
+  with.robot_moved(std::nan(""), 0.0, 0.0);
+  CHECK(with.update(seen) == a);
+}

@@ -22,6 +22,16 @@ Tracker::Tracker(TrackerConfig config) : config_(config) { config_.validate(); }
 
 void Tracker::reset() { tracks_.clear(); }
 
+void Tracker::robot_moved(double x_m, double y_m, double theta_rad) {
+  if (!std::isfinite(x_m) || !std::isfinite(y_m) || !std::isfinite(theta_rad)) return;
+  // p_new = R(-theta) (p_old - t)
+  const double c = std::cos(theta_rad), s = std::sin(theta_rad);
+  for (auto& t : tracks_) {
+    const double dx = t.at.x_m - x_m, dy = t.at.y_m - y_m;
+    t.at = {c * dx + s * dy, -s * dx + c * dy};
+  }
+}
+
 std::vector<std::uint32_t> Tracker::update(std::span<const FloorPoint> positions) {
   std::vector<std::uint32_t> ids(positions.size(), 0);
   struct Pair {

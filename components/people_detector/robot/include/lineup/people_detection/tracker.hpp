@@ -4,7 +4,8 @@
 // order of increasing distance, each track and detection at most once); others start new
 // tracks. A track that finds no detection for more than max_missed updates in a row is
 // dropped. Ids count up from 1 (0 is "untracked" in msg::PersonDetection) and are never reused
-// while the tracker lives (they wrap after 2^32 - 1).
+// while the tracker lives (they wrap after 2^32 - 1). When the robot moves between two updates,
+// robot_moved() carries the tracks into the new robot frame first (people assumed to stand).
 
 #include <cstdint>
 #include <span>
@@ -27,6 +28,9 @@ class Tracker {
   explicit Tracker(TrackerConfig config = {});
   // One id per position, in the same order. Non-finite positions get id 0 and no track.
   std::vector<std::uint32_t> update(std::span<const FloorPoint> positions);
+  // The robot's new pose in its previous frame (x_m, y_m forward/left, theta_rad
+  // counter-clockwise), e.g. from odometry between two frames. Non-finite motion is ignored.
+  void robot_moved(double x_m, double y_m, double theta_rad);
   void reset();
   std::size_t tracks() const { return tracks_.size(); }
 
