@@ -21,6 +21,7 @@ components:
       backend: rwi                  # RWI B24 controller, binary direct mode
       rwi_device: /dev/ttyS0        # Xavier's software used ttyS0 at 9600 baud
       rwi_baud: 9600
+      rwi_protocol: direct          # binary MCP as BeeSoft drove Xavier; `ascii` for rwibase_interface: OPEN POINT
       rwi_counts_per_cm: 273.0      # Xavier-era code's BASE_COUNTS_PER_CM; UNVERIFIED for this base: calibrate
       rwi_rot_counts_per_rev: 1024.0
       rwi_rotate_positive_cw: true  # BeeSoft: the base's positive rotation is clockwise

@@ -3,6 +3,7 @@
 // Runs in a few seconds; the seed is fixed so a failure repeats.
 #include <catch2/catch.hpp>
 
+#include <cctype>
 #include <random>
 #include <string>
 #include <vector>
@@ -96,6 +97,32 @@ TEST_CASE("fuzz: rwi command decoder keeps only commands with good checksums") {
   }
 }
 
+TEST_CASE("fuzz: rwi ascii lines are either understood or counted as bad") {
+  const std::string alphabet = "%PSRWDTCLKBBSTPHTVEBVRSF *0123456789abcdefXYZ\x01\xff";
+  rwi::AsciiParser parser;
+  parser.set_mask(rwi::kAsciiStatusFields);
+  for (int i = 0; i < 20000; ++i) {
+    std::string line;
+    const int n = uniform(0, i % 100 == 0 ? 300 : 16);
+    for (int k = 0; k < n; ++k) line.push_back(alphabet[static_cast<std::size_t>(uniform(0, static_cast<int>(alphabet.size()) - 1))]);
+    bool blank = true;
+    for (char c : line) blank = blank && (c == ' ' || c == '*');
+    std::vector<Bytes> got;
+    const auto bad = parser.bad_lines();
+    line += "\r\n";
+    parser.feed(reinterpret_cast<const std::uint8_t*>(line.data()), line.size(), got);
+    // Every line is answered (a packet, the start of a report, or a bad count), except a
+    // well-formed field line, which may wait silently for the rest of its report.
+    std::string t = line.substr(0, line.size() - 2);
+    while (!t.empty() && (t[0] == '*' || t[0] == ' ')) t.erase(0, 1);
+    bool field_shaped = (t.size() == 8 || t.size() == 12) && t[3] == ' ';
+    for (std::size_t k = 4; field_shaped && k < t.size(); ++k) field_shaped = std::isxdigit(static_cast<unsigned char>(t[k])) != 0;
+    const bool answered = !got.empty() || t.rfind("%PSR", 0) == 0 || parser.bad_lines() > bad;
+    if (!blank && !field_shaped) REQUIRE(answered);
+    for (const auto& p : got) REQUIRE(!p.empty());
+  }
+}
+
 namespace {
 
 std::string random_value() {
@@ -157,7 +184,7 @@ TEST_CASE("fuzz: ptu config loading accepts good values and names the key of a b
 TEST_CASE("fuzz: rwi config loading accepts good values and names the key of a bad one") {
   fuzz_config({"rwi_device", "rwi_device", "rwi_device", "rwi_baud", "rwi_counts_per_cm", "rwi_rot_counts_per_rev",
                "rwi_direction_bit", "rwi_status_period_s", "rwi_watchdog_s", "rwi_status_timeout_s",
-               "rwi_bump_panels", "rwi_bumps_active_low", "rwi_trans_accel_mps2"},
+               "rwi_bump_panels", "rwi_bumps_active_low", "rwi_trans_accel_mps2", "rwi_protocol"},
               [](lineup::Parameters& p) {
                 const auto c = rwi::load_config(p);
                 REQUIRE(!c.device.empty());

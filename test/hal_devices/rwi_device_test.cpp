@@ -132,6 +132,7 @@ TEST_CASE("rwi: the controller's watchdog message stops the base and nothing is 
   emu.inject_watchdog();
   REQUIRE(eventually([&] { return dev.status().watchdog_fired == 1; }, 2s));
   const auto motions = emu.state().motion_commands;
+  REQUIRE(eventually([&] { return emu.state().trans_velocity == 0; }, 2s));  // decelerating at TA
   std::this_thread::sleep_for(300ms);
   CHECK(emu.state().motion_commands == motions);
   CHECK(emu.state().trans_velocity == 0);
@@ -179,4 +180,27 @@ TEST_CASE("rwi: dropped, corrupted and delayed bytes") {
   REQUIRE(dev.set_velocity(-0.05, 0.0));
   REQUIRE(eventually([&] { return std::abs(emu.state().trans_velocity + 1250) < 1; }, 3s));
   REQUIRE(eventually([&] { return dev.odometry() && dev.odometry()->v_mps < -0.04; }, 3s));
+}
+
+TEST_CASE("rwi ascii: the same device over the ASCII command language") {
+  rwi::Emulator emu;
+  auto c = config_for(emu);
+  c.ascii = true;
+  rwi::Device dev(c);
+  REQUIRE(eventually([&] { return dev.status().connected; }, 5s));
+  CHECK_FALSE(emu.state().direct_mode);
+  CHECK(emu.state().status_period == 13);
+  REQUIRE(dev.set_velocity(0.1, 0.0));
+  REQUIRE(eventually([&] { return std::abs(emu.state().trans_velocity - 2500) < 1; }, 3s));
+  REQUIRE(eventually([&] { return dev.odometry() && std::abs(dev.odometry()->v_mps - 0.1) < 1e-3; }, 2s));
+  REQUIRE(eventually([&] { return dev.status().battery_v > 24.0; }, 7s));
+  emu.inject_watchdog();
+  REQUIRE(eventually([&] { return dev.status().watchdog_fired == 1; }, 2s));
+  REQUIRE(eventually([&] { return emu.state().trans_velocity == 0; }, 2s));  // decelerating at TA
+  emu.set_silent(true);
+  REQUIRE(eventually([&] { return !dev.status().connected; }, 3s));
+  emu.set_silent(false);
+  REQUIRE(eventually([&] { return dev.status().connected; }, 5s));
+  CHECK(dev.status().connects == 2);
+  CHECK(emu.state().trans_velocity == 0);
 }

@@ -96,3 +96,42 @@ TEST_CASE("rwi: status reports carry the fields of the mask in bit order") {
   unknown[3] |= 0x04;  // bit 10: not a field this parser knows
   CHECK_FALSE(rwi::parse_status(unknown).has_value());
 }
+
+TEST_CASE("rwi ascii: commands, status reports, lost lines, messages") {
+  CHECK(rwi::encode_ascii_command(rwi::op::kTransVel, 2844) == "TV b1c\r");
+  CHECK(rwi::encode_ascii_command(rwi::op::kRotVelNeg) == "R-\r");
+  CHECK(rwi::encode_ascii_command(rwi::op::kErrorAck).empty());
+  CHECK(rwi::ascii_opcode("SP").value() == rwi::op::kStatusPeriod);
+
+  rwi::StatusReport r;
+  r.mask = rwi::status_bit::kClock | rwi::status_bit::kBumps | rwi::status_bit::kHeading |
+           rwi::status_bit::kTransVelocity | rwi::status_bit::kTransStatus;
+  r.clock = 0xABCDEF01;
+  r.bumps = 0xFFFF;
+  r.heading = 0x1FF;
+  r.trans_velocity = 0x0AAA;
+  r.trans_status = 0x4000;
+  const std::string text = rwi::format_ascii_status(r);
+  CHECK(text == "%PSR\r\nCLK abcdef01\r\nBBS ffff\r\nTPH 01ff\r\nTVE 0aaa\r\nTSF 4000\r\n");
+
+  rwi::AsciiParser p;
+  p.set_mask(r.mask);
+  std::vector<Bytes> got;
+  auto feed = [&](const std::string& s) { p.feed(reinterpret_cast<const std::uint8_t*>(s.data()), s.size(), got); };
+  feed(text);
+  REQUIRE(got.size() == 1);
+  auto back = rwi::parse_status(got[0]);
+  REQUIRE(back.has_value());
+  CHECK(back->clock == 0xABCDEF01);
+  CHECK(back->heading == 0x1FF);
+  CHECK(back->trans_velocity == 0x0AAA);
+  // A report with a lost line is dropped, the next one is read; '*' prefixes are stripped.
+  feed("%PSR\r\nCLK abcdef02\r\nTPH 0200\r\nTVE 0aaa\r\nTSF 4000\r\n*CLK abcdef03\r\nBBS fffe\r\nTPH 0201\r\nTVE 0001\r\nTSF 4800\r\n");
+  REQUIRE(got.size() == 2);
+  CHECK(rwi::parse_status(got[1])->clock == 0xABCDEF03);
+  CHECK(p.bad_lines() >= 1);
+  feed("%WDT motors stopped\r\nBV 00f5\r\nnonsense\r\n");
+  REQUIRE(got.size() == 4);
+  CHECK(got[2] == Bytes{rwi::op::kWatchdog});
+  CHECK(got[3] == Bytes{rwi::op::kBatteryVoltage, 0, 0, 0, 0xF5});
+}

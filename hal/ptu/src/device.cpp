@@ -352,6 +352,11 @@ bool Device::serve(Link& link) {
     }
     if (t) {
       if (t->halt) {
+        // Where the axes are now (not at the last poll), so that they do not turn back.
+        std::optional<double> p, q;
+        if (!ask(command("PP"), &p) || !ask(command("TP"), &q)) return false;
+        if (p) pan_pos = std::lround(*p);
+        if (q) tilt_pos = std::lround(*q);
         pan_goal = pan_pos;
         tilt_goal = tilt_pos;
         if (!ask(command("PP", pan_pos), nullptr) || !ask(command("TP", tilt_pos), nullptr)) return false;

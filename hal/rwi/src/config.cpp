@@ -30,6 +30,9 @@ Config load_config(Parameters& p) {
   c.connect_timeout_s = p.get_in_range<double>("rwi_connect_timeout_s", 2.0, 0.1, 60.0, "first report after connecting, s");
   c.trans_accel_mps2 = p.get_in_range<double>("rwi_trans_accel_mps2", 0.3, 0.01, 5.0, "the controller's translate acceleration, m/s^2");
   c.rot_accel_radps2 = p.get_in_range<double>("rwi_rot_accel_radps2", 1.5, 0.01, 20.0, "the controller's rotate acceleration, rad/s^2");
+  const auto protocol = p.get<std::string>("rwi_protocol", "direct", "direct (binary MCP, BeeSoft) or ascii (Xavier's rwibase_interface)");
+  if (protocol != "direct" && protocol != "ascii") p.fail("rwi_protocol", "must be 'direct' or 'ascii'");
+  c.ascii = protocol == "ascii";
   c.enter_direct_mode = p.get<bool>("rwi_enter_direct_mode", true, "send the ASCII 'DM' sequence before binary commands");
   return c;
 }

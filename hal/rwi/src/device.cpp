@@ -26,11 +26,24 @@ std::uint32_t clamp16(double v) { return static_cast<std::uint32_t>(std::clamp(s
 
 class Device::Link {
  public:
+  explicit Link(bool ascii_mode) : ascii(ascii_mode) {}
+  const bool ascii;
   serial::Port port;
   PacketDecoder decoder;
+  AsciiParser ascii_parser;
   bool io_failed = false;
   bool send(std::uint8_t opcode, std::uint32_t param = 0) {
     if (io_failed) return false;
+    if (ascii) {
+      const std::string text = encode_ascii_command(opcode, param);
+      if (opcode == op::kStatusData) ascii_parser.set_mask(param);
+      if (text.empty()) return true;  // no ASCII form (e.g. the error acknowledgement)
+      if (!port.write_all(text, Millis(500))) {
+        io_failed = true;
+        return false;
+      }
+      return true;
+    }
     const auto c = encode_command(opcode, param);
     if (!port.write_all(c.data(), c.size(), Millis(500))) {
       io_failed = true;
@@ -39,6 +52,7 @@ class Device::Link {
     return true;
   }
   bool zeros() {
+    if (ascii) return true;
     const std::uint8_t z[7] = {};
     if (!port.write_all(z, sizeof z, Millis(500))) io_failed = true;
     return !io_failed;
@@ -51,9 +65,14 @@ class Device::Link {
       io_failed = true;
       return false;
     }
-    decoder.feed(buf, static_cast<std::size_t>(n), packets);
+    if (ascii) {
+      ascii_parser.feed(buf, static_cast<std::size_t>(n), packets);
+    } else {
+      decoder.feed(buf, static_cast<std::size_t>(n), packets);
+    }
     return true;
   }
+  std::uint64_t bad() const { return ascii ? ascii_parser.bad_lines() : decoder.bad_packets(); }
 };
 
 Device::Device(Config config) : config_(std::move(config)) {
@@ -123,7 +142,7 @@ void Device::fail(Link& link, const std::string& why) {
 
 void Device::run() {
   while (!stop_) {
-    Link link;
+    Link link(config_.ascii);
     if (!link.port.open(config_.device, config_.baud)) {
       fail(link, link.port.error());
     } else if (connect(link)) {
@@ -144,7 +163,15 @@ void Device::run() {
 }
 
 bool Device::connect(Link& link) {
-  if (config_.enter_direct_mode) {
+  if (config_.ascii) {
+    // A lone CR ends any partial line.
+    if (!link.port.write_all(std::string_view("\r"), Millis(500))) {
+      fail(link, link.port.error());
+      return false;
+    }
+    std::this_thread::sleep_for(Millis(100));
+    link.port.flush_input();
+  } else if (config_.enter_direct_mode) {
     if (!link.port.write_all(std::string_view("\rBE FFFF\rDM\r"), Millis(500))) {
       fail(link, link.port.error());
       return false;
@@ -158,6 +185,7 @@ bool Device::connect(Link& link) {
   std::uint32_t mask = status_bit::kAlways | status_bit::kClock | status_bit::kHeading | status_bit::kTransVelocity |
                        status_bit::kTransStatus | status_bit::kRotVelocity | status_bit::kRotStatus;
   if (config_.status_bumps) mask |= status_bit::kBumps;
+  if (config_.ascii) mask &= kAsciiStatusFields | status_bit::kAlways;
   link.send(op::kJoystickDisable, 1);
   link.send(op::kTransAccel, clamp16(config_.trans_accel_mps2 * cm_per_m * config_.counts_per_cm));
   link.send(op::kRotAccel, clamp16(config_.rot_accel_radps2 * counts_per_rad));
@@ -273,7 +301,7 @@ void Device::serve(Link& link) {
     for (const auto& p : packets) handle(link, p);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      status_.bad_packets = link.decoder.bad_packets();
+      status_.bad_packets = link.bad();
       if (status_.reports != reports) {
         reports = status_.reports;
         last_report = Clock::now();

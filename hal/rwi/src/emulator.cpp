@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <mutex>
 #include <random>
@@ -66,7 +68,24 @@ struct Emulator::Impl {
   std::atomic<bool> stop{false};
   std::thread thread;
 
-  void send(const std::vector<std::uint8_t>& payload) { out.emplace_back(SteadyClock::now() + delay, encode_packet(payload)); }
+  void send(const std::vector<std::uint8_t>& payload) {
+    if (s.direct_mode) {
+      out.emplace_back(SteadyClock::now() + delay, encode_packet(payload));
+      return;
+    }
+    // ASCII mode: the same messages as text (error reports have no known ASCII form).
+    std::string text;
+    if (payload[0] == op::kStatusData) {
+      if (auto r = parse_status(payload)) text = format_ascii_status(*r);
+    } else if (payload[0] == op::kWatchdog) {
+      text = "%WDT motors stopped\r\n";
+    } else if (payload[0] == op::kBatteryVoltage && payload.size() == 5) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "BV %04x\r\n", static_cast<unsigned>((payload[3] << 8) | payload[4]));
+      text = buf;
+    }
+    if (!text.empty()) out.emplace_back(SteadyClock::now() + delay, std::vector<std::uint8_t>(text.begin(), text.end()));
+  }
 
   void report() {
     StatusReport r;
@@ -140,6 +159,13 @@ struct Emulator::Impl {
             ascii_line.clear();
             return;
           }
+          // An ASCII command: "MN" or "MN hex".
+          const auto space = ascii_line.find(' ');
+          if (auto opcode = ascii_opcode(ascii_line.substr(0, space))) {
+            std::uint32_t param = 0;
+            if (space != std::string::npos) param = static_cast<std::uint32_t>(std::strtoul(ascii_line.c_str() + space + 1, nullptr, 16));
+            command(*opcode, param);
+          }
           ascii_line.clear();
         } else if (ascii_line.size() < 64) {
           ascii_line.push_back(c);
@@ -169,7 +195,6 @@ struct Emulator::Impl {
     const auto whole = static_cast<std::uint32_t>(clock_frac);
     clock += whole;
     clock_frac -= whole;
-    if (!s.direct_mode) return;
     if (s.watchdog_ticks > 0 && now >= watchdog_deadline) {
       fire_watchdog();
     }

@@ -1,5 +1,8 @@
 #include "lineup/hal/rwi/protocol.hpp"
 
+#include <cstdio>
+#include <cstdlib>
+
 namespace lineup::hal::rwi {
 
 namespace {
@@ -185,6 +188,178 @@ std::vector<std::uint8_t> build_status(const StatusReport& r) {
     p.push_back(static_cast<std::uint8_t>(r.*f.word));
   }
   return p;
+}
+
+namespace {
+
+struct Mnemonic {
+  std::uint8_t opcode;
+  const char* text;
+  bool argument;
+};
+const Mnemonic kMnemonics[] = {
+    {op::kTransVel, "TV", true},       {op::kTransAccel, "TA", true},     {op::kTransHalt, "TH", false},
+    {op::kTransLimp, "TL", false},     {op::kTransVelPos, "T+", false},   {op::kTransVelNeg, "T-", false},
+    {op::kRotVel, "RV", true},         {op::kRotAccel, "RA", true},       {op::kRotHalt, "RH", false},
+    {op::kRotLimp, "RL", false},       {op::kRotVelPos, "R+", false},     {op::kRotVelNeg, "R-", false},
+    {op::kStatusData, "SD", true},     {op::kStatusPeriod, "SP", true},   {op::kWatchdog, "WD", true},
+    {op::kJoystickDisable, "JD", true}, {op::kBatteryVoltage, "BV", false}, {op::kKill, "KI", false},
+};
+
+struct Tag {
+  const char* text;
+  std::uint32_t bit;
+  std::uint16_t StatusReport::*word;  // nullptr: the 32-bit clock
+};
+const Tag kTags[] = {
+    {"CLK", status_bit::kClock, nullptr},
+    {"BBS", status_bit::kBumps, &StatusReport::bumps},
+    {"BPX", status_bit::kX, &StatusReport::x},
+    {"BPY", status_bit::kY, &StatusReport::y},
+    {"TPH", status_bit::kHeading, &StatusReport::heading},
+    {"TVE", status_bit::kTransVelocity, &StatusReport::trans_velocity},
+    {"TSF", status_bit::kTransStatus, &StatusReport::trans_status},
+    {"RVE", status_bit::kRotVelocity, &StatusReport::rot_velocity},
+    {"RSF", status_bit::kRotStatus, &StatusReport::rot_status},
+};
+
+std::optional<std::uint32_t> hex(const std::string& s, std::size_t digits) {
+  if (s.size() != digits) return std::nullopt;
+  std::uint32_t v = 0;
+  for (char c : s) {
+    int d = -1;
+    if (c >= '0' && c <= '9') d = c - '0';
+    if (c >= 'a' && c <= 'f') d = c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') d = c - 'A' + 10;
+    if (d < 0) return std::nullopt;
+    v = (v << 4) | static_cast<std::uint32_t>(d);
+  }
+  return v;
+}
+
+}  // namespace
+
+const char* ascii_mnemonic(std::uint8_t opcode) {
+  for (const auto& m : kMnemonics) {
+    if (m.opcode == opcode) return m.text;
+  }
+  return nullptr;
+}
+
+std::optional<std::uint8_t> ascii_opcode(const std::string& mnemonic) {
+  for (const auto& m : kMnemonics) {
+    if (mnemonic == m.text) return m.opcode;
+  }
+  return std::nullopt;
+}
+
+bool ascii_takes_argument(std::uint8_t opcode) {
+  for (const auto& m : kMnemonics) {
+    if (m.opcode == opcode) return m.argument;
+  }
+  return false;
+}
+
+std::string encode_ascii_command(std::uint8_t opcode, std::uint32_t param) {
+  const char* m = ascii_mnemonic(opcode);
+  if (m == nullptr) return {};
+  if (!ascii_takes_argument(opcode)) return std::string(m) + "\r";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%s %lx\r", m, static_cast<unsigned long>(param));
+  return buf;
+}
+
+void AsciiParser::feed(const std::uint8_t* data, std::size_t n, std::vector<std::vector<std::uint8_t>>& packets) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = static_cast<char>(data[i]);
+    if (c == '\r' || c == '\n') {
+      if (overlong_) {
+        ++bad_;
+        overlong_ = false;
+        line_.clear();
+      } else if (!line_.empty()) {
+        line(packets);
+      }
+      continue;
+    }
+    if (line_.size() >= kMaxLine) {
+      overlong_ = true;
+      continue;
+    }
+    line_.push_back(c);
+  }
+}
+
+void AsciiParser::line(std::vector<std::vector<std::uint8_t>>& packets) {
+  std::string s;
+  s.swap(line_);
+  std::size_t at = 0;
+  while (at < s.size() && (s[at] == '*' || s[at] == ' ')) ++at;
+  s = s.substr(at);
+  if (s.empty()) return;
+  if (s.rfind("%PSR", 0) == 0) {
+    if (have_ != 0) ++bad_;  // the previous report was cut short
+    have_ = 0;
+    return;
+  }
+  if (s.rfind("%WDT", 0) == 0) {
+    packets.push_back({op::kWatchdog});
+    return;
+  }
+  if (s.rfind("BV ", 0) == 0) {
+    const std::string value = s.substr(3);
+    if (auto v = value.empty() || value.size() > 8 ? std::nullopt : hex(value, value.size())) {
+      packets.push_back({op::kBatteryVoltage, static_cast<std::uint8_t>(*v >> 24), static_cast<std::uint8_t>(*v >> 16),
+                         static_cast<std::uint8_t>(*v >> 8), static_cast<std::uint8_t>(*v)});
+    } else {
+      ++bad_;
+    }
+    return;
+  }
+  if (s.size() > 3 && s[3] == ' ') {
+    const std::string tag = s.substr(0, 3), value = s.substr(4);
+    for (const auto& t : kTags) {
+      if (tag != t.text) continue;
+      const auto v = hex(value, t.word == nullptr ? 8 : 4);
+      // A field must be asked for, well formed, and come after the fields before it.
+      if (!v || (mask_ & t.bit) == 0 || (have_ & ~(t.bit - 1)) != 0) {
+        ++bad_;
+        have_ = 0;
+        return;
+      }
+      if ((mask_ & (t.bit - 1) & ~have_ & ~status_bit::kAlways) != 0) {
+        // An earlier field is missing (a lost line): drop this report.
+        ++bad_;
+        have_ = 0;
+        return;
+      }
+      if (have_ == 0) report_ = StatusReport{};
+      if (t.word == nullptr) report_.clock = *v; else report_.*t.word = static_cast<std::uint16_t>(*v);
+      have_ |= t.bit;
+      if (have_ == mask_) {
+        report_.mask = mask_ | status_bit::kAlways;
+        packets.push_back(build_status(report_));
+        have_ = 0;
+      }
+      return;
+    }
+  }
+  ++bad_;  // not a line this parser knows
+}
+
+std::string format_ascii_status(const StatusReport& r) {
+  std::string out = "%PSR\r\n";
+  char buf[32];
+  for (const auto& t : kTags) {
+    if ((r.mask & t.bit) == 0) continue;
+    if (t.word == nullptr) {
+      std::snprintf(buf, sizeof buf, "%s %08lx\r\n", t.text, static_cast<unsigned long>(r.clock));
+    } else {
+      std::snprintf(buf, sizeof buf, "%s %04x\r\n", t.text, static_cast<unsigned>(r.*t.word));
+    }
+    out += buf;
+  }
+  return out;
 }
 
 }  // namespace lineup::hal::rwi

@@ -11,6 +11,10 @@
 // error, is a link failure: halt is sent (best effort), the port is closed and reopened after
 // reconnect_s. After a failure and after the controller's watchdog fired, only commands given
 // after the link came back (or after the watchdog message) are sent: nothing stale is replayed.
+//
+// With `ascii` the same commands go out in the ASCII command language ("TV b1c\r") and the
+// ASCII status reports and messages are parsed instead (which of the two Xavier used is an open
+// point); the rest is the same.
 
 #include <atomic>
 #include <cstdint>
@@ -43,6 +47,7 @@ struct Config {
   double rot_accel_radps2 = 1.5;
   double battery_period_s = 5.0;
   bool enter_direct_mode = true;      // send "\rBE FFFF\rDM\r" first (false: the line is already binary)
+  bool ascii = false;                 // the ASCII command language instead of direct mode [open point]
 };
 
 struct Odometry {

@@ -1,6 +1,7 @@
 #pragma once
-// rwi::Emulator: an RWI base controller behind a pseudo-terminal (docs/hal/rwi_base.md). ASCII
-// mode at power-up until "DM"; then binary direct mode: 6-byte commands with checksums, packets
+// rwi::Emulator: an RWI base controller behind a pseudo-terminal (docs/hal/rwi_base.md). The
+// ASCII command language at power-up (commands, "%PSR" status reports, "%WDT" messages) until
+// "DM"; then binary direct mode: 6-byte commands with checksums, packets
 // with stuffing and checksums, status reports per the requested fields and period, the
 // controller's watchdog (halts both axes and reports 0x16 on expiry). Two axes with trapezoidal
 // ramps: translation (counts/s) and rotation (heading counts, 1024 a turn, clockwise positive).

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace lineup::hal::rwi {
@@ -114,6 +115,41 @@ struct StatusReport {
 // wrong opcode, an unknown bit, or a length that does not match the mask.
 std::optional<StatusReport> parse_status(const std::vector<std::uint8_t>& payload);
 std::vector<std::uint8_t> build_status(const StatusReport& report);
+
+// The ASCII command language (Xavier's rwibase_interface): "<MNEMONIC>\r" or
+// "<MNEMONIC> <hex>\r". The mnemonic of a direct-mode opcode, or nullptr when it has none here.
+const char* ascii_mnemonic(std::uint8_t opcode);
+std::optional<std::uint8_t> ascii_opcode(const std::string& mnemonic);
+bool ascii_takes_argument(std::uint8_t opcode);
+std::string encode_ascii_command(std::uint8_t opcode, std::uint32_t param = 0);
+
+// ASCII status report lines: an optional "%PSR" line, then one line per field of the mask in
+// bit order, "CLK hhhhhhhh" or "TAG hhhh" (optionally after '*'); only the fields with a known
+// tag (clock, bumps, X, Y, heading, translate and rotate velocity and status). "%WDT ..." is the
+// watchdog message, "BV hhhh" the battery reply. The parser turns them into the same payloads as
+// direct mode (0x11 report, 0x16 watchdog, 0x60 battery), so one handler serves both modes.
+constexpr std::uint32_t kAsciiStatusFields = status_bit::kClock | status_bit::kBumps | status_bit::kX |
+                                             status_bit::kY | status_bit::kHeading | status_bit::kTransVelocity |
+                                             status_bit::kTransStatus | status_bit::kRotVelocity |
+                                             status_bit::kRotStatus;
+class AsciiParser {
+ public:
+  static constexpr std::size_t kMaxLine = 128;
+  void set_mask(std::uint32_t mask) { mask_ = mask & kAsciiStatusFields; }
+  void feed(const std::uint8_t* data, std::size_t n, std::vector<std::vector<std::uint8_t>>& packets);
+  std::uint64_t bad_lines() const { return bad_; }
+
+ private:
+  void line(std::vector<std::vector<std::uint8_t>>& packets);
+  std::uint32_t mask_ = 0;
+  std::string line_;
+  bool overlong_ = false;
+  StatusReport report_;
+  std::uint32_t have_ = 0;
+  std::uint64_t bad_ = 0;
+};
+// The lines of a status report (the emulator's side).
+std::string format_ascii_status(const StatusReport& report);
 
 // Phase in a status word's bits 13-15.
 constexpr int status_phase(std::uint16_t word) { return (word >> 13) & 7; }
