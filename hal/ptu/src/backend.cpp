@@ -39,8 +39,9 @@ class PtuPanTilt final : public PanTilt {
     return l;
   }
   void set_target(double pan_rad, double tilt_rad, double pan_speed, double tilt_speed) override {
-    if (!device_.set_target(pan_rad, tilt_rad, pan_speed, tilt_speed)) {
-      ctx_.log().warn("ptu: target dropped, the unit is not connected");
+    if (!device_.set_target(pan_rad, tilt_rad, pan_speed, tilt_speed) && !warned_drop_) {
+      ctx_.log().warn("ptu: targets dropped while the unit is not connected");
+      warned_drop_ = true;  // once per outage
     }
   }
   void halt() override { device_.halt(); }
@@ -62,7 +63,10 @@ class PtuPanTilt final : public PanTilt {
  private:
   void watch() {
     const auto s = device_.status();
-    if (s.connects != last_.connects) ctx_.log().info("ptu: unit initialised (connection {})", s.connects);
+    if (s.connects != last_.connects) {
+      ctx_.log().info("ptu: unit initialised (connection {})", s.connects);
+      warned_drop_ = false;
+    }
     if (s.link_failures != last_.link_failures) ctx_.log().error("ptu: link failed: {}", s.last_error);
     if (s.refused != last_.refused) ctx_.log().warn("ptu: command refused: {}", s.last_error);
     if (s.limit_reports != last_.limit_reports) ctx_.log().warn("ptu: limit reached ({} reports)", s.limit_reports);
@@ -72,6 +76,7 @@ class PtuPanTilt final : public PanTilt {
   Context& ctx_;
   Device device_;
   Status last_;
+  bool warned_drop_ = false;
   Timer watch_;
 };
 

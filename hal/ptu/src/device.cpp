@@ -33,12 +33,13 @@ class Device::Link {
 
   // Sends `cmd` and waits for its reply (limit reports on the way are counted). nullopt on a
   // timeout or an I/O error (io_failed() tells which).
-  std::optional<Event> transact(const std::string& cmd) {
+  std::optional<Event> transact(const std::string& cmd) { return transact(cmd, millis(device_.config_.reply_timeout_s)); }
+  std::optional<Event> transact(const std::string& cmd, Millis timeout) {
     if (!port.write_all(cmd, Millis(1000))) {
       io_failed_ = true;
       return std::nullopt;
     }
-    const auto deadline = Clock::now() + millis(device_.config_.reply_timeout_s);
+    const auto deadline = Clock::now() + timeout;
     while (true) {
       if (auto e = take_reply()) return e;
       const auto left = std::chrono::duration_cast<Millis>(deadline - Clock::now());
@@ -269,19 +270,16 @@ bool Device::initialise(Link& link) {
     }
     if (!link.port.write_all(command("R"), Millis(1000))) return false;
     const auto deadline = Clock::now() + millis(config_.reset_timeout_s);
-    Config saved = config_;
     bool homed = false;
     while (!stop_ && Clock::now() < deadline) {
       // transact() with an empty command just waits for the next reply.
-      config_.reply_timeout_s = std::chrono::duration<double>(deadline - Clock::now()).count();
-      auto r = link.transact(std::string());
+      auto r = link.transact(std::string(), std::chrono::duration_cast<Millis>(deadline - Clock::now()));
       if (link.io_failed()) break;
       if (r && r->kind == Event::Kind::kOk) {
         homed = true;
         break;
       }
     }
-    config_.reply_timeout_s = saved.reply_timeout_s;
     if (!homed) {
       std::lock_guard<std::mutex> lock(mutex_);
       status_.last_error = "no reply to reset within " + std::to_string(config_.reset_timeout_s) + " s";
