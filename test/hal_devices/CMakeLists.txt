@@ -19,3 +19,10 @@ lineup_catch_test(lineup_hal_device_fuzz_tests 213 fuzz_test.cpp)
 target_link_libraries(lineup_hal_device_fuzz_tests PRIVATE lineup_hal_ptu_core lineup_hal_rwi_core)
 set_tests_properties(lineup_hal_device_fuzz_tests PROPERTIES TIMEOUT 60)
 target_compile_definitions(lineup_hal_drivers_on_emulators_tests PRIVATE LINEUP_TEST_ROBOT_YAML="${PROJECT_SOURCE_DIR}/config/robot.yaml")
+
+# The emulator executables: start, print the pty, answer a probe, exit 0 on SIGTERM.
+add_test(NAME hal_ptu_emulator_tool
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/emulator_tool.sh $<TARGET_FILE:lineup_ptu_emulator> "ED FT PR " "\\* 185\\.1428")
+add_test(NAME hal_rwi_emulator_tool
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/emulator_tool.sh $<TARGET_FILE:lineup_rwi_emulator> "SD 2\\rSP 10\\r" "CLK [0-9a-f]{8}")
+set_tests_properties(hal_ptu_emulator_tool hal_rwi_emulator_tool PROPERTIES TIMEOUT 30)

@@ -49,11 +49,17 @@ struct Emulator::Impl {
   void reply(const std::string& text) { out.emplace_back(SteadyClock::now() + delay, text); }
   void ok() { reply("*\r\n"); }
   void value(const char* what, double v) {
-    char buf[96];
-    if (s.terse) {
-      std::snprintf(buf, sizeof buf, "* %g\r\n", v);
+    char num[32];
+    if (v == std::floor(v) && std::abs(v) < 1e9) {
+      std::snprintf(num, sizeof num, "%ld", static_cast<long>(v));
     } else {
-      std::snprintf(buf, sizeof buf, "* %s is %g\r\n", what, v);
+      std::snprintf(num, sizeof num, "%.4f", v);  // as the manual shows: 185.1428
+    }
+    char buf[128];
+    if (s.terse) {
+      std::snprintf(buf, sizeof buf, "* %s\r\n", num);
+    } else {
+      std::snprintf(buf, sizeof buf, "* %s is %s\r\n", what, num);
     }
     reply(buf);
   }
