@@ -478,6 +478,20 @@ TEST_CASE("every step times out after its own parameter, with the reason") {
     f.advance(61s);
     CHECK(f.out.last().detail == "failed in WAITING_FOR_CUP: no cup in the holder after 60 s");
   }
+  SECTION("thanks and the announcement time out: the utterances are cancelled, the errand goes on") {
+    Fixture f;
+    f.run_to(le::Step::kThanking);
+    auto n = f.out.log.size();
+    f.advance(11s);
+    CHECK(f.out.since(n) == std::vector<std::string>{"speech cancel", "line leave"});
+    f.line(le::LineState::kLeft);
+    f.nav(le::NavState::kSucceeded);
+    n = f.out.log.size();
+    f.advance(11s);
+    CHECK(f.out.since(n) == std::vector<std::string>{"speech cancel"});
+    CHECK(f.out.last().phase == le::Phase::kDone);
+    CHECK(f.out.last().detail == "delivered (thanks not finished after 10 s; announcement not finished after 10 s)");
+  }
   SECTION("stand_in_line does not confirm LEAVE: cancelled, and the robot goes back anyway") {
     Fixture f;
     f.run_to(le::Step::kLeavingLine);

@@ -74,7 +74,7 @@ struct ChangeDetector::Impl {
   // Fits ref ~ gain * cur + offset robustly; returns the residuals' robust sigma.
   double fit(const cv::Mat& cur, double& gain, double& offset) const {
     const int n = cur.rows * cur.cols;
-    const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(n / 6000.0))));  // ~6000 samples
+    const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(n / 3000.0))));  // ~3000 samples
     std::vector<float> xs, ys;
     xs.reserve(static_cast<std::size_t>(n / stride + 1));
     ys.reserve(xs.capacity());
@@ -93,23 +93,30 @@ struct ChangeDetector::Impl {
     // Least median of squares over a grid of gains (the offset for each gain: the median
     // difference), so that up to half of the ROI may have changed without pulling the fit to a
     // compromise; then least squares on the inliers.
-    auto median = [](std::vector<float> v) {
+    auto median_inplace = [](std::vector<float>& v) {  // reorders v
       std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
       return static_cast<double>(v[v.size() / 2]);
     };
+    auto median = [&](std::vector<float> v) { return median_inplace(v); };
     std::vector<float> tmp(xs.size());
     double best_cost = std::numeric_limits<double>::infinity();
-    for (int k = -20; k <= 20; ++k) {
-      const double g = std::pow(5.0, k / 20.0);  // 0.2 .. 5
+    auto try_gain = [&](double g) {
       for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = static_cast<float>(ys[i] - g * xs[i]);
-      const double b = median(tmp);
+      const double b = median_inplace(tmp);  // the order of tmp does not matter below
       for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = static_cast<float>(std::abs(tmp[i] - b));
-      const double cost = median(tmp);
+      const double cost = median_inplace(tmp);
       if (cost < best_cost) {
         best_cost = cost;
         gain = g;
         offset = b;
       }
+    };
+    // Coarse (0.2 .. 5 in steps of 5^(1/8)), then fine around the best (the least squares
+    // below refine it further).
+    for (int k = -8; k <= 8; ++k) try_gain(std::pow(5.0, k / 8.0));
+    const double coarse = gain;
+    for (int k = -4; k <= 4; ++k) {
+      if (k != 0) try_gain(coarse * std::pow(5.0, k / 40.0));
     }
     std::vector<float> abs_r(xs.size());
     auto residuals = [&] {

@@ -507,6 +507,7 @@ void Errand::tick(Nanos now) {
   const std::string after = " after " + secs_text(limit);
   switch (step_) {
     case Step::kThanking:
+      out_.speak({SpeechRequest::Action::kCancel, speech_id_, {}});
       speech_id_ = 0;
       after_thanks(now, "thanks not finished" + after);
       return;
