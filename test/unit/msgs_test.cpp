@@ -227,7 +227,8 @@ const std::set<std::string> k_plain_types = {
     "lineup::msg::PanTiltCommand",  "lineup::msg::PanTiltState",    "lineup::msg::PersonDetection",
     "lineup::msg::Point3",          "lineup::msg::Pose2D",          "lineup::msg::PoseEstimate",
     "lineup::msg::SonarRing",       "lineup::msg::StereoFrame",     "lineup::msg::Twist2D",
-    "lineup::msg::VelocityCommand", "lineup::msg::DriveSelect",     "lineup::msg::LineTask"};
+    "lineup::msg::VelocityCommand", "lineup::msg::DriveSelect",     "lineup::msg::LineTask",
+    "lineup::msg::CupCommand"};
 
 const std::set<std::string> k_non_plain_types = {
     "lineup::msg::ComponentStatus", "lineup::msg::ErrandOrder", "lineup::msg::ErrandStatus",
