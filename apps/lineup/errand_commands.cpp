@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <lineup/core/context.hpp>
 #include <lineup/core/executor.hpp>
@@ -11,7 +12,6 @@
 #include <lineup/errand/errand.hpp>
 #include <lineup/errand/places.hpp>
 #include <lineup/topics.hpp>
-#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <chrono>
@@ -99,8 +99,10 @@ class ErrandClient {
   }
 
   bool wait_for_errand(double timeout_s) {
-    const auto end = Steady::now() + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(timeout_s));
-    while (orders_.matched() == 0 && !g_stop && Steady::now() < end) std::this_thread::sleep_for(20ms);
+    const auto end = Steady::now() + std::chrono::duration_cast<Steady::duration>(
+                                         std::chrono::duration<double>(timeout_s));
+    while (orders_.matched() == 0 && !g_stop && Steady::now() < end)
+      std::this_thread::sleep_for(20ms);
     return orders_.matched() > 0;
   }
 
@@ -124,7 +126,8 @@ std::string describe(const msg::ErrandStatus& s) {
                 errand::to_string(static_cast<errand::Phase>(s.phase())),
                 100.0 * static_cast<double>(s.progress()));
   std::string out = head;
-  if (s.phase() == msg::ERRAND_PHASE_IN_LINE) out += "  " + std::to_string(s.people_ahead()) + " ahead";
+  if (s.phase() == msg::ERRAND_PHASE_IN_LINE)
+    out += "  " + std::to_string(s.people_ahead()) + " ahead";
   if (s.detail().size() > 0) out += "  " + s.detail().to_string();
   return out;
 }
@@ -132,7 +135,9 @@ std::string describe(const msg::ErrandStatus& s) {
 bool finished(const msg::ErrandStatus& s) {
   return s.phase() == msg::ERRAND_PHASE_DONE || s.phase() == msg::ERRAND_PHASE_FAILED;
 }
-bool running(const msg::ErrandStatus& s) { return s.phase() != msg::ERRAND_PHASE_IDLE && !finished(s); }
+bool running(const msg::ErrandStatus& s) {
+  return s.phase() != msg::ERRAND_PHASE_IDLE && !finished(s);
+}
 
 [[noreturn]] void exit_with(int code) { throw CLI::RuntimeError(code); }
 
@@ -190,7 +195,8 @@ struct OrderArgs {
          std::to_string(static_cast<int>(set.timeout_s)) + " s)");
   }
   // Sent again every 2 s until the errand answers (it ignores a repeat of its current order).
-  const auto end = Steady::now() + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(set.timeout_s));
+  const auto end = Steady::now() + std::chrono::duration_cast<Steady::duration>(
+                                       std::chrono::duration<double>(set.timeout_s));
   std::optional<msg::ErrandStatus> answer;
   while (!answer && !g_stop && Steady::now() < end) {
     client.send(o);
@@ -263,7 +269,8 @@ struct OrderArgs {
   o.order_id(id);
   o.action(msg::ERRAND_ACTION_CANCEL);
   client.send(o);
-  const auto end = Steady::now() + std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(set.timeout_s));
+  const auto end = Steady::now() + std::chrono::duration_cast<Steady::duration>(
+                                       std::chrono::duration<double>(set.timeout_s));
   while (!g_stop && Steady::now() < end) {
     auto s = client.next(100ms);
     if (s && s->order_id() == id && finished(*s)) {
@@ -282,11 +289,15 @@ void add_errand_commands(CLI::App& app, DdsOptions dds) {
   auto args = std::make_shared<OrderArgs>();
   auto* order = app.add_subcommand("order", "send the robot on an errand (the paper's Table 2)");
   order->add_option("item", args->item, "what to buy, e.g. coffee")->required();
-  order->add_option("--phrase", args->phrase, "what to say at the counter (default: the errand's phrase)");
-  order->add_option("--return-to", args->return_to, "place to bring it to (default: where the robot is now)");
+  order->add_option("--phrase", args->phrase,
+                    "what to say at the counter (default: the errand's phrase)");
+  order->add_option("--return-to", args->return_to,
+                    "place to bring it to (default: where the robot is now)");
   order->add_option("--places", args->places, "the map's places file, for --return-to");
   order->add_flag("--wait", args->wait, "follow the errand until DONE (exit 0) or FAILED (exit 1)");
-  order->add_option("--timeout", settings->timeout_s, "how long to wait for the errand to answer (s)")
+  order
+      ->add_option("--timeout", settings->timeout_s,
+                   "how long to wait for the errand to answer (s)")
       ->check(CLI::PositiveNumber);
   order->callback([dds, args, settings] { run_order(dds, *args, *settings); });
 
@@ -294,13 +305,16 @@ void add_errand_commands(CLI::App& app, DdsOptions dds) {
   auto follow = std::make_shared<bool>(false);
   auto* status = errand->add_subcommand("status", "phase, progress and detail of the errand");
   status->add_flag("--follow", *follow, "print every change until Ctrl-C");
-  status->add_option("--timeout", settings->timeout_s, "how long to wait for a status (s)")->check(CLI::PositiveNumber);
+  status->add_option("--timeout", settings->timeout_s, "how long to wait for a status (s)")
+      ->check(CLI::PositiveNumber);
   status->callback([dds, follow, settings] { run_status(dds, *follow, *settings); });
 
   auto id = std::make_shared<std::uint32_t>(0);
-  auto* cancel = errand->add_subcommand("cancel", "stop the errand: navigation, line, speech, drive");
+  auto* cancel =
+      errand->add_subcommand("cancel", "stop the errand: navigation, line, speech, drive");
   cancel->add_option("--order", *id, "only this order (default: whichever runs)");
-  cancel->add_option("--timeout", settings->timeout_s, "how long to wait for the errand (s)")->check(CLI::PositiveNumber);
+  cancel->add_option("--timeout", settings->timeout_s, "how long to wait for the errand (s)")
+      ->check(CLI::PositiveNumber);
   cancel->callback([dds, id, settings] { run_cancel(dds, *id, *settings); });
 }
 

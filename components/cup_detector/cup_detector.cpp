@@ -1,3 +1,4 @@
+// clang-format off
 // perception::CupDetector — is there a cup in the holder? A thin adapter around
 // lineup::cup_detection::ChangeDetector (components/cup_detector/lib). docs/components/cup_detector.md.
 //
@@ -10,14 +11,15 @@
 // Parameters: roi_x, roi_y, roi_width, roi_height (fractions of the image), blur_sigma_px,
 // noise_floor (grey levels), residual_k, full_score_fraction, threshold, release_threshold,
 // debounce_frames, reference_frames, rereference_frames, image_timeout_s.
+// clang-format on
 #include <chrono>
 #include <memory>
 
+#include <spdlog/spdlog.h>
 #include <lineup/core/component.hpp>
 #include <lineup/core/header.hpp>
 #include <lineup/cup_detection/change_detector.hpp>
 #include <lineup/topics.hpp>
-#include <spdlog/spdlog.h>
 
 namespace perception {
 
@@ -32,23 +34,32 @@ class CupDetector final : public lineup::Component {
     ctx_ = &ctx;
     auto& p = ctx.params();
     cd::DetectorConfig c;
-    c.roi_x = p.get<double>("roi_x", c.roi_x, "region of interest: left edge, fraction of the width");
-    c.roi_y = p.get<double>("roi_y", c.roi_y, "region of interest: top edge, fraction of the height");
+    c.roi_x =
+        p.get<double>("roi_x", c.roi_x, "region of interest: left edge, fraction of the width");
+    c.roi_y =
+        p.get<double>("roi_y", c.roi_y, "region of interest: top edge, fraction of the height");
     c.roi_width = p.get<double>("roi_width", c.roi_width, "region of interest: width, fraction");
-    c.roi_height = p.get<double>("roi_height", c.roi_height, "region of interest: height, fraction");
-    c.blur_sigma_px = p.get<double>("blur_sigma_px", c.blur_sigma_px, "Gaussian blur before comparing, px");
-    c.noise_floor = p.get<double>("noise_floor", c.noise_floor, "lowest residual sigma, grey levels");
+    c.roi_height =
+        p.get<double>("roi_height", c.roi_height, "region of interest: height, fraction");
+    c.blur_sigma_px =
+        p.get<double>("blur_sigma_px", c.blur_sigma_px, "Gaussian blur before comparing, px");
+    c.noise_floor =
+        p.get<double>("noise_floor", c.noise_floor, "lowest residual sigma, grey levels");
     c.residual_k = p.get<double>("residual_k", c.residual_k, "changed pixel: residual > k sigma");
-    c.full_score_fraction =
-        p.get<double>("full_score_fraction", c.full_score_fraction, "changed ROI fraction that scores 1");
-    c.threshold = p.get<double>("threshold", c.threshold, "change score above which a cup is present");
-    c.release_threshold = p.get<double>("release_threshold", c.release_threshold, "change score below which it is gone");
-    c.debounce_frames = p.get<int>("debounce_frames", c.debounce_frames, "consecutive frames to change state");
-    c.reference_frames = p.get<int>("reference_frames", c.reference_frames, "frames averaged into a reference");
-    c.rereference_frames =
-        p.get<int>("rereference_frames", c.rereference_frames, "empty and stable frames before a new reference (0: never)");
-    const double timeout_s =
-        p.get_in_range<double>("image_timeout_s", 1.0, 0.05, 60.0, "holder_visible = 0 after this long without images, s");
+    c.full_score_fraction = p.get<double>("full_score_fraction", c.full_score_fraction,
+                                          "changed ROI fraction that scores 1");
+    c.threshold =
+        p.get<double>("threshold", c.threshold, "change score above which a cup is present");
+    c.release_threshold = p.get<double>("release_threshold", c.release_threshold,
+                                        "change score below which it is gone");
+    c.debounce_frames =
+        p.get<int>("debounce_frames", c.debounce_frames, "consecutive frames to change state");
+    c.reference_frames =
+        p.get<int>("reference_frames", c.reference_frames, "frames averaged into a reference");
+    c.rereference_frames = p.get<int>("rereference_frames", c.rereference_frames,
+                                      "empty and stable frames before a new reference (0: never)");
+    const double timeout_s = p.get_in_range<double>(
+        "image_timeout_s", 1.0, 0.05, 60.0, "holder_visible = 0 after this long without images, s");
     image_timeout_ = std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(timeout_s));
     try {
       detector_ = std::make_unique<cd::ChangeDetector>(c);
@@ -79,15 +90,20 @@ class CupDetector final : public lineup::Component {
  private:
   void on_image(const msg::MonoImage& m) {
     const std::uint64_t needed = static_cast<std::uint64_t>(m.step()) * m.height();
-    if (m.encoding() != msg::IMAGE_ENCODING_MONO8) return drop("cup/image", "encoding is not MONO8");
-    if (m.width() == 0 || m.height() == 0 || m.step() < m.width()) return drop("cup/image", "bad width/height/step");
-    if (needed > m.data().size() || needed > m.data_size()) return drop("cup/image", "data_size smaller than step x height");
-    const cd::Result r = detector_->process({static_cast<int>(m.width()), static_cast<int>(m.height()),
-                                             static_cast<int>(m.step()), m.data().data()});
+    if (m.encoding() != msg::IMAGE_ENCODING_MONO8)
+      return drop("cup/image", "encoding is not MONO8");
+    if (m.width() == 0 || m.height() == 0 || m.step() < m.width())
+      return drop("cup/image", "bad width/height/step");
+    if (needed > m.data().size() || needed > m.data_size())
+      return drop("cup/image", "data_size smaller than step x height");
+    const cd::Result r =
+        detector_->process({static_cast<int>(m.width()), static_cast<int>(m.height()),
+                            static_cast<int>(m.step()), m.data().data()});
     last_ = r;
     last_image_ = ctx_->now();
     if (r.changed) {
-      ctx_->log().info("cup {} (change score {:.2f})", r.cup_present ? "placed" : "removed", r.change_score);
+      ctx_->log().info("cup {} (change score {:.2f})", r.cup_present ? "placed" : "removed",
+                       r.change_score);
     }
     if (r.reference_taken) ctx_->log().debug("new reference of the empty holder");
     publish(true);

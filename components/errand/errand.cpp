@@ -1,3 +1,4 @@
+// clang-format off
 // behaviour::ErrandComponent — the coffee errand (paper, Table 2): a thin adapter around the
 // lineup::errand state machine (components/errand/lib). docs/components/errand.md.
 //
@@ -19,6 +20,7 @@
 // Parameters (docs/components/errand.md): places_file, approach_place, point_of_service_place,
 // default_return_place, xy_tolerance_m, yaw_tolerance_deg, max_v_mps, nav_retries, the
 // timeouts (*_timeout_s), phrase, thanks_text, arrival_text, tick_rate_hz.
+// clang-format on
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -26,12 +28,12 @@
 #include <memory>
 #include <numbers>
 
+#include <spdlog/spdlog.h>
 #include <lineup/core/component.hpp>
 #include <lineup/core/header.hpp>
 #include <lineup/errand/errand.hpp>
 #include <lineup/errand/places.hpp>
 #include <lineup/topics.hpp>
-#include <spdlog/spdlog.h>
 
 namespace behaviour {
 
@@ -44,7 +46,9 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-Nanos from_seconds(double s) { return std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(s)); }
+Nanos from_seconds(double s) {
+  return std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(s));
+}
 
 le::Pose2 to_pose(const msg::Pose2D& p) { return {p.x_m(), p.y_m(), p.theta_rad()}; }
 msg::Pose2D to_msg(const le::Pose2& p) {
@@ -76,36 +80,53 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
   void on_configure(lineup::Context& ctx) override {
     ctx_ = &ctx;
     auto& p = ctx.params();
-    const auto places_file = p.get<std::string>(
-        "places_file", "maps/xavier_floor.places.yaml", "named places of the map (relative: to the source config/)");
-    const auto approach = p.get<std::string>("approach_place", "line_approach",
-                                             "place the navigator takes the robot to, near the counter");
-    const auto pos = p.get<std::string>("point_of_service_place", "point_of_service",
-                                        "place where the head of the line stands, facing the counter");
+    const auto places_file =
+        p.get<std::string>("places_file", "maps/xavier_floor.places.yaml",
+                           "named places of the map (relative: to the source config/)");
+    const auto approach =
+        p.get<std::string>("approach_place", "line_approach",
+                           "place the navigator takes the robot to, near the counter");
+    const auto pos =
+        p.get<std::string>("point_of_service_place", "point_of_service",
+                           "place where the head of the line stands, facing the counter");
     const auto back = p.get<std::string>(
-        "default_return_place", "", "return place when the order gives none and no nav/pose was heard ('' = none)");
+        "default_return_place", "",
+        "return place when the order gives none and no nav/pose was heard ('' = none)");
     le::Config c;
-    c.xy_tolerance_m = p.get_in_range<double>("xy_tolerance_m", 0.3, 0.01, 5.0, "goal position tolerance, m");
-    c.yaw_tolerance_rad =
-        p.get_in_range<double>("yaw_tolerance_deg", 20.0, -1.0, 180.0, "goal heading tolerance, degrees (< 0: any)") *
-        kDegToRad;
-    c.max_v_mps = p.get_in_range<double>("max_v_mps", 0.0, 0.0, 2.0, "speed limit for the goals (0: navigator's)");
-    c.nav_retries = p.get_in_range<int>("nav_retries", 1, 0, 10, "an aborted goal is sent again this many times");
+    c.xy_tolerance_m =
+        p.get_in_range<double>("xy_tolerance_m", 0.3, 0.01, 5.0, "goal position tolerance, m");
+    c.yaw_tolerance_rad = p.get_in_range<double>("yaw_tolerance_deg", 20.0, -1.0, 180.0,
+                                                 "goal heading tolerance, degrees (< 0: any)") *
+                          kDegToRad;
+    c.max_v_mps = p.get_in_range<double>("max_v_mps", 0.0, 0.0, 2.0,
+                                         "speed limit for the goals (0: navigator's)");
+    c.nav_retries = p.get_in_range<int>("nav_retries", 1, 0, 10,
+                                        "an aborted goal is sent again this many times");
     auto timeout = [&](const char* key, double def, const char* what) {
       return from_seconds(p.get_in_range<double>(key, def, 0.1, 86400.0, what));
     };
-    c.timeouts.going_to_counter = timeout("going_to_counter_timeout_s", 900, "to reach the counter, s");
-    c.timeouts.finding_end_of_line = timeout("finding_end_of_line_timeout_s", 300, "to join the line, s");
-    c.timeouts.in_line = timeout("in_line_timeout_s", 1800, "from joining to the head of the line, s");
+    c.timeouts.going_to_counter =
+        timeout("going_to_counter_timeout_s", 900, "to reach the counter, s");
+    c.timeouts.finding_end_of_line =
+        timeout("finding_end_of_line_timeout_s", 300, "to join the line, s");
+    c.timeouts.in_line =
+        timeout("in_line_timeout_s", 1800, "from joining to the head of the line, s");
     c.timeouts.speech = timeout("speech_timeout_s", 60, "for each utterance to be said, s");
-    c.timeouts.waiting_for_cup = timeout("waiting_for_cup_timeout_s", 300, "for the cup after ordering, s");
-    c.timeouts.leaving_line = timeout("leaving_line_timeout_s", 60, "for stand_in_line to confirm LEAVE, s");
+    c.timeouts.waiting_for_cup =
+        timeout("waiting_for_cup_timeout_s", 300, "for the cup after ordering, s");
+    c.timeouts.leaving_line =
+        timeout("leaving_line_timeout_s", 60, "for stand_in_line to confirm LEAVE, s");
     c.timeouts.returning = timeout("returning_timeout_s", 900, "to get back, s");
-    c.timeouts.response = timeout("response_timeout_s", 5, "for the navigator / stand_in_line to answer, s");
-    c.default_phrase = p.get<std::string>("phrase", c.default_phrase, "said at the counter ({item}: the item)");
-    c.thanks_text = p.get<std::string>("thanks_text", c.thanks_text, "said when the cup is in the holder");
-    c.arrival_text = p.get<std::string>("arrival_text", c.arrival_text, "said on arrival ({item}: the item)");
-    const double tick_hz = p.get_in_range<double>("tick_rate_hz", 5.0, 0.5, 100.0, "timeout checks, Hz");
+    c.timeouts.response =
+        timeout("response_timeout_s", 5, "for the navigator / stand_in_line to answer, s");
+    c.default_phrase =
+        p.get<std::string>("phrase", c.default_phrase, "said at the counter ({item}: the item)");
+    c.thanks_text =
+        p.get<std::string>("thanks_text", c.thanks_text, "said when the cup is in the holder");
+    c.arrival_text =
+        p.get<std::string>("arrival_text", c.arrival_text, "said on arrival ({item}: the item)");
+    const double tick_hz =
+        p.get_in_range<double>("tick_rate_hz", 5.0, 0.5, 100.0, "timeout checks, Hz");
 
     le::Places places;
     try {
@@ -113,8 +134,8 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
       c.approach_pose = places.pose(approach);
       // The file's point of service faces the counter; the line forms the other way.
       c.point_of_service = places.pose(pos);
-      c.point_of_service.theta_rad = std::remainder(c.point_of_service.theta_rad + std::numbers::pi,
-                                                    2.0 * std::numbers::pi);
+      c.point_of_service.theta_rad =
+          std::remainder(c.point_of_service.theta_rad + std::numbers::pi, 2.0 * std::numbers::pi);
       if (!back.empty()) c.default_return_pose = places.pose(back);
       errand_ = std::make_unique<le::Errand>(c, *this);
     } catch (const std::exception& e) {
@@ -128,21 +149,28 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
     speech_pub_ = ctx.publisher(topics::kSpeechRequest);
     cup_cmd_pub_ = ctx.publisher(topics::kCupCommand);
 
-    subs_.push_back(ctx.subscribe(topics::kErrandOrder, [this](const msg::ErrandOrder& o) { on_order(o); }));
+    subs_.push_back(
+        ctx.subscribe(topics::kErrandOrder, [this](const msg::ErrandOrder& o) { on_order(o); }));
     subs_.push_back(ctx.subscribe(topics::kNavStatus, [this](const msg::NavStatus& s) {
-      if (s.state() > msg::NAV_STATE_CANCELLED) return drop("nav/status", "unknown state " + std::to_string(s.state()));
-      errand_->on_nav({s.goal_id(), static_cast<le::NavState>(s.state()), s.distance_remaining_m(), s.reason().to_string()},
+      if (s.state() > msg::NAV_STATE_CANCELLED)
+        return drop("nav/status", "unknown state " + std::to_string(s.state()));
+      errand_->on_nav({s.goal_id(), static_cast<le::NavState>(s.state()), s.distance_remaining_m(),
+                       s.reason().to_string()},
                       ctx_->now());
     }));
     subs_.push_back(ctx.subscribe(topics::kLineStatus, [this](const msg::LineStatus& s) {
-      if (s.state() > msg::LINE_STATE_CANCELLED) return drop("line/status", "unknown state " + std::to_string(s.state()));
-      errand_->on_line({s.task_id(), static_cast<le::LineState>(s.state()), s.people_ahead(), s.detail().to_string()},
+      if (s.state() > msg::LINE_STATE_CANCELLED)
+        return drop("line/status", "unknown state " + std::to_string(s.state()));
+      errand_->on_line({s.task_id(), static_cast<le::LineState>(s.state()), s.people_ahead(),
+                        s.detail().to_string()},
                        ctx_->now());
     }));
     subs_.push_back(ctx.subscribe(topics::kSpeechStatus, [this](const msg::SpeechStatus& s) {
       if (s.state() < msg::SPEECH_STATE_QUEUED || s.state() > msg::SPEECH_STATE_FAILED)
         return drop("speech/status", "unknown state " + std::to_string(s.state()));
-      errand_->on_speech({s.request_id(), static_cast<le::SpeechState>(s.state()), s.detail().to_string()}, ctx_->now());
+      errand_->on_speech(
+          {s.request_id(), static_cast<le::SpeechState>(s.state()), s.detail().to_string()},
+          ctx_->now());
     }));
     subs_.push_back(ctx.subscribe(topics::kCupState, [this](const msg::CupState& s) {
       errand_->on_cup({s.cup_present() != 0, s.reference_valid() != 0}, ctx_->now());
@@ -155,19 +183,16 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
     tick_ = ctx.timer(from_seconds(1.0 / tick_hz), [this] {
       errand_->tick(ctx_->now());
       // Once a second the status again, with a fresh stamp: readers can tell it is alive.
-      if (++ticks_ % std::max(1, static_cast<int>(tick_hz_)) == 0) publish_status(errand_->status());
+      if (++ticks_ % std::max(1, static_cast<int>(tick_hz_)) == 0)
+        publish_status(errand_->status());
     });
     tick_hz_ = tick_hz;
-    ctx.log().info("errand: approach '{}' ({:.2f}, {:.2f}), point of service '{}' from {}", approach,
-                   c.approach_pose.x_m, c.approach_pose.y_m, pos, places.file());
+    ctx.log().info("errand: approach '{}' ({:.2f}, {:.2f}), point of service '{}' from {}",
+                   approach, c.approach_pose.x_m, c.approach_pose.y_m, pos, places.file());
   }
 
-  void on_activate() override {
-    errand_->start(ctx_->now());
-  }
-  void on_deactivate() override {
-    errand_->shutdown(ctx_->now());
-  }
+  void on_activate() override { errand_->start(ctx_->now()); }
+  void on_deactivate() override { errand_->shutdown(ctx_->now()); }
   void on_cleanup() override {
     tick_.reset();
     subs_.clear();
@@ -204,7 +229,8 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
 
   void drop(const char* topic, const std::string& why) {
     ++dropped_;
-    if (dropped_ <= 10 || dropped_ % 100 == 0) ctx_->log().warn("dropped a sample on {}: {} ({} dropped so far)", topic, why, dropped_);
+    if (dropped_ <= 10 || dropped_ % 100 == 0)
+      ctx_->log().warn("dropped a sample on {}: {} ({} dropped so far)", topic, why, dropped_);
   }
 
   // Outputs, called by the state machine. Publishing happens at once (no callback blocks).
@@ -233,7 +259,8 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
     msg::SpeechRequest m;
     lineup::stamp(m.header(), ctx_->now(), speech_seq_++, "errand");
     m.request_id(r.request_id);
-    m.action(r.action == le::SpeechRequest::Action::kSay ? msg::SPEECH_ACTION_SAY : msg::SPEECH_ACTION_CANCEL);
+    m.action(r.action == le::SpeechRequest::Action::kSay ? msg::SPEECH_ACTION_SAY
+                                                         : msg::SPEECH_ACTION_CANCEL);
     m.priority(1);
     m.text(r.text.substr(0, 255));
     speech_pub_.publish(m);
@@ -252,7 +279,8 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
   }
   void status(const le::Status& s) override {
     if (s.phase != last_logged_phase_ || s.detail != last_logged_detail_) {
-      ctx_->log().info("order {}: {} {:.0f}% {}", s.order_id, le::to_string(s.phase), 100.0 * s.progress, s.detail);
+      ctx_->log().info("order {}: {} {:.0f}% {}", s.order_id, le::to_string(s.phase),
+                       100.0 * s.progress, s.detail);
       last_logged_phase_ = s.phase;
       last_logged_detail_ = s.detail;
     }
@@ -282,7 +310,8 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
   double tick_hz_ = 5.0;
   std::uint64_t ticks_ = 0;
   std::uint64_t dropped_ = 0;
-  std::uint64_t goal_seq_ = 0, task_seq_ = 0, speech_seq_ = 0, drive_seq_ = 0, cup_seq_ = 0, status_seq_ = 0;
+  std::uint64_t goal_seq_ = 0, task_seq_ = 0, speech_seq_ = 0, drive_seq_ = 0, cup_seq_ = 0,
+                status_seq_ = 0;
   le::Phase last_logged_phase_ = le::Phase::kIdle;
   std::string last_logged_detail_;
 };

@@ -29,14 +29,16 @@ lineup::HostConfig detector_host() {
       "host: {name: cup_detector_test, domain: " + std::to_string(kDomain) +
           "}\n"
           "components:\n"
-          "  - {name: cup, library: cup_detector, parameters: {debounce_frames: 3, image_timeout_s: 0.5}}\n",
+          "  - {name: cup, library: cup_detector, parameters: {debounce_frames: 3, "
+          "image_timeout_s: 0.5}}\n",
       "<test>");
 }
 
 struct Camera {
   lineup::Publisher<msg::MonoImage> pub;
   std::uint64_t seq = 0;
-  std::unique_ptr<msg::MonoImage> m = std::make_unique<msg::MonoImage>();  // 300 kB: not on the stack
+  std::unique_ptr<msg::MonoImage> m =
+      std::make_unique<msg::MonoImage>();  // 300 kB: not on the stack
 
   void send(lineup::Context& ctx, bool cup, std::uint8_t encoding = msg::IMAGE_ENCODING_MONO8) {
     const auto img = lineup::sim::render::render_cup_holder(cup, seq);
@@ -53,7 +55,9 @@ struct Camera {
 
 }  // namespace
 
-TEST_CASE("cup_detector over DDS: placed and removed on cup/state, reference on request, bad images dropped") {
+TEST_CASE(
+    "cup_detector over DDS: placed and removed on cup/state, reference on request, bad images "
+    "dropped") {
   lineup::test::Observer obs(kDomain);
   std::mutex mu;
   std::optional<msg::CupState> last;

@@ -24,7 +24,8 @@ cv::Mat holder(bool cup, std::uint64_t seed, double noise_sigma = 2.0) {
   lr::CupHolderCameraConfig c;
   c.noise_sigma = noise_sigma;
   const lr::Image8 img = lr::render_cup_holder(cup, seed, c);
-  return cv::Mat(img.height, img.width, CV_8UC1, const_cast<std::uint8_t*>(img.data.data())).clone();
+  return cv::Mat(img.height, img.width, CV_8UC1, const_cast<std::uint8_t*>(img.data.data()))
+      .clone();
 }
 
 // gain * image + offset, saturated to 0..255.
@@ -83,7 +84,8 @@ TEST_CASE("global brightness changes and flicker do not trigger; a cup under oth
   take_reference(d, seed);
   double max_score = 0.0;
   // Step changes of the lighting, darker and brighter (offsets as from auto exposure).
-  for (const auto& [gain, offset] : std::vector<std::pair<double, double>>{{0.6, 0}, {1.35, 5}, {0.8, -10}, {1.2, 20}}) {
+  for (const auto& [gain, offset] :
+       std::vector<std::pair<double, double>>{{0.6, 0}, {1.35, 5}, {0.8, -10}, {1.2, 20}}) {
     for (int i = 0; i < 8; ++i) {
       const cd::Result r = feed(d, lit(holder(false, seed++), gain, offset));
       CHECK_FALSE(r.cup_present);
@@ -102,7 +104,8 @@ TEST_CASE("global brightness changes and flicker do not trigger; a cup under oth
   CHECK(max_score < 0.25);
   // The cup, in dim flickering light.
   bool present = false;
-  for (int i = 0; i < 3; ++i) present = feed(d, lit(holder(true, seed++), 0.65 * flicker(rng))).cup_present;
+  for (int i = 0; i < 3; ++i)
+    present = feed(d, lit(holder(true, seed++), 0.65 * flicker(rng))).cup_present;
   CHECK(present);
 }
 
@@ -162,7 +165,8 @@ TEST_CASE("plain scenes: a small speck or a one-frame transient is not a cup; a 
   CHECK(d.cup_present());
 }
 
-TEST_CASE("slow lighting drift is followed by re-referencing while the holder is empty and stable") {
+TEST_CASE(
+    "slow lighting drift is followed by re-referencing while the holder is empty and stable") {
   // A shadow over the right third of the view, deepening slowly over 300 frames (not a global
   // change: the brightness normalisation cannot take it out).
   auto drifted = [](const cv::Mat& m, double amount) {
@@ -197,7 +201,8 @@ TEST_CASE("slow lighting drift is followed by re-referencing while the holder is
   CHECK(cup);
 }
 
-TEST_CASE("a requested reference restarts the detector; bad images and config are refused by name") {
+TEST_CASE(
+    "a requested reference restarts the detector; bad images and config are refused by name") {
   cd::ChangeDetector d(cd::DetectorConfig{});
   std::uint64_t seed = 40;
   take_reference(d, seed);

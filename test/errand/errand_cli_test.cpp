@@ -46,14 +46,16 @@ lineup::HostConfig errand_host() {
           "}\n"
           "components:\n"
           "  - {name: speech, library: speech,\n"
-          "     parameters: {backend: sim, sim_speech_base_s: 0.05, sim_speech_s_per_char: 0.002}}\n"
+          "     parameters: {backend: sim, sim_speech_base_s: 0.05, sim_speech_s_per_char: "
+          "0.002}}\n"
           "  - {name: errand, library: errand, parameters: {tick_rate_hz: 20}}\n",
       "<test>");
 }
 
 }  // namespace
 
-TEST_CASE("lineup order coffee --wait runs to DONE; errand status shows it; errand cancel stops one") {
+TEST_CASE(
+    "lineup order coffee --wait runs to DONE; errand status shows it; errand cancel stops one") {
   lineup::test::Observer obs(kDomain);
   lineup::test::FakePeers peers(obs);
   lineup::Host host(errand_host());
@@ -71,12 +73,18 @@ TEST_CASE("lineup order coffee --wait runs to DONE; errand status shows it; erra
   CHECK(nothing.out.find("nothing to cancel") != std::string::npos);
 
   // The whole errand, returning to a named place, followed to the end.
-  Run order = lineup_tool("order coffee --return-to arrival --phrase 'A coffee, black, please.' --wait --timeout 10");
+  Run order = lineup_tool(
+      "order coffee --return-to arrival --phrase 'A coffee, black, please.' --wait --timeout 10");
   INFO(order.out);
   CHECK(order.code == 0);
-  for (const char* phase : {"GOING_TO_COUNTER", "IN_LINE", "ORDERING", "WAITING_FOR_CUP", "RETURNING", "DONE"}) {
-    CHECK(order.out.find(phase) != std::string::npos);
-  }
+  // errand/status is latched (keep last 1): a phase shorter than the tool's reading may be
+  // skipped, so only the first line, the long return and the last line are checked.
+  const auto first_line = order.out.substr(0, order.out.find('\n'));
+  CHECK(first_line.find("GOING_TO_COUNTER") != std::string::npos);
+  CHECK(order.out.find("RETURNING") != std::string::npos);
+  const auto last_line = order.out.substr(order.out.rfind("order ", order.out.size() - 2));
+  CHECK(last_line.find("DONE") != std::string::npos);
+  CHECK(last_line.find("100%") != std::string::npos);
   const auto events = peers.event_names();
   CHECK(std::find(events.begin(), events.end(), "say A coffee, black, please.") != events.end());
   CHECK(std::find(events.begin(), events.end(), "nav go 17.75 1.60") != events.end());  // `arrival`

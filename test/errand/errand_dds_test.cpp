@@ -27,9 +27,11 @@ lineup::HostConfig errand_host() {
           "}\n"
           "components:\n"
           "  - {name: speech, library: speech,\n"
-          "     parameters: {backend: sim, sim_speech_base_s: 0.05, sim_speech_s_per_char: 0.002}}\n"
+          "     parameters: {backend: sim, sim_speech_base_s: 0.05, sim_speech_s_per_char: "
+          "0.002}}\n"
           "  - {name: errand, library: errand,\n"
-          "     parameters: {response_timeout_s: 3, waiting_for_cup_timeout_s: 1.5, tick_rate_hz: 20}}\n",
+          "     parameters: {response_timeout_s: 3, waiting_for_cup_timeout_s: 1.5, tick_rate_hz: "
+          "20}}\n",
       "<test>");
 }
 
@@ -43,16 +45,22 @@ void send_order(lineup::Publisher<msg::ErrandOrder>& pub, std::uint32_t id, std:
 
 // Sends the order until the errand takes it: it refuses orders while it has not yet heard the
 // latched nav/pose (no return pose), which may come a little after discovery.
-bool start_order(lineup::Publisher<msg::ErrandOrder>& pub, lineup::test::FakePeers& peers, std::uint32_t id) {
-  return eventually([&] {
-    send_order(pub, id, msg::ERRAND_ACTION_START);
-    return eventually([&] { return peers.has_phase(id, msg::ERRAND_PHASE_GOING_TO_COUNTER); }, 300ms);
-  }, 10s);
+bool start_order(lineup::Publisher<msg::ErrandOrder>& pub, lineup::test::FakePeers& peers,
+                 std::uint32_t id) {
+  return eventually(
+      [&] {
+        send_order(pub, id, msg::ERRAND_ACTION_START);
+        return eventually([&] { return peers.has_phase(id, msg::ERRAND_PHASE_GOING_TO_COUNTER); },
+                          300ms);
+      },
+      10s);
 }
 
 }  // namespace
 
-TEST_CASE("the errand runs Table 2 over DDS: goals, tasks, speech and drive selections in order, then DONE") {
+TEST_CASE(
+    "the errand runs Table 2 over DDS: goals, tasks, speech and drive selections in order, then "
+    "DONE") {
   lineup::test::Observer obs(kDomain);
   lineup::test::FakePeers peers(obs);
   auto orders = obs.context.publisher(lineup::topics::kErrandOrder);
@@ -73,13 +81,18 @@ TEST_CASE("the errand runs Table 2 over DDS: goals, tasks, speech and drive sele
 
   const std::vector<std::string> expected = {
       "drive NONE",
-      "drive NAVIGATOR", "nav go 25.60 12.50",            // the places file's line_approach
-      "drive STAND_IN_LINE", "line start",
-      "cup reference", "say Hello. One coffee, please.",
+      "drive NAVIGATOR",
+      "nav go 25.60 12.50",  // the places file's line_approach
+      "drive STAND_IN_LINE",
+      "line start",
+      "cup reference",
+      "say Hello. One coffee, please.",
       "say Thank you! Please put it on my tab.",
       "line leave",
-      "drive NAVIGATOR", "nav go 5.00 11.00",             // back where the order was given
-      "drive NONE", "say I am back with your coffee."};
+      "drive NAVIGATOR",
+      "nav go 5.00 11.00",  // back where the order was given
+      "drive NONE",
+      "say I am back with your coffee."};
   auto events = peers.event_names();
   if (events.size() > expected.size()) events.resize(expected.size());  // the host's stop follows
   CHECK(events == expected);
@@ -93,15 +106,20 @@ TEST_CASE("the errand runs Table 2 over DDS: goals, tasks, speech and drive sele
     CHECK(s.progress() >= progress);
     progress = s.progress();
   }
-  const std::vector<std::uint8_t> expected_phases = {
-      msg::ERRAND_PHASE_GOING_TO_COUNTER, msg::ERRAND_PHASE_FINDING_END_OF_LINE, msg::ERRAND_PHASE_IN_LINE,
-      msg::ERRAND_PHASE_ORDERING,         msg::ERRAND_PHASE_WAITING_FOR_CUP,     msg::ERRAND_PHASE_RETURNING,
-      msg::ERRAND_PHASE_DONE};
+  const std::vector<std::uint8_t> expected_phases = {msg::ERRAND_PHASE_GOING_TO_COUNTER,
+                                                     msg::ERRAND_PHASE_FINDING_END_OF_LINE,
+                                                     msg::ERRAND_PHASE_IN_LINE,
+                                                     msg::ERRAND_PHASE_ORDERING,
+                                                     msg::ERRAND_PHASE_WAITING_FOR_CUP,
+                                                     msg::ERRAND_PHASE_RETURNING,
+                                                     msg::ERRAND_PHASE_DONE};
   CHECK(phases == expected_phases);
   CHECK(progress == Approx(1.0f));
 }
 
-TEST_CASE("over DDS: a missing cup fails the errand with its reason; cancel stops navigation and the drive") {
+TEST_CASE(
+    "over DDS: a missing cup fails the errand with its reason; cancel stops navigation and the "
+    "drive") {
   lineup::test::Observer obs(kDomain);
   lineup::test::FakePeers peers(obs);
   auto orders = obs.context.publisher(lineup::topics::kErrandOrder);
@@ -121,7 +139,8 @@ TEST_CASE("over DDS: a missing cup fails the errand with its reason; cancel stop
   }));
   {
     const auto e = peers.event_names();
-    CHECK(std::vector<std::string>(e.end() - 2, e.end()) == std::vector<std::string>{"drive NONE", "nav cancel"});
+    CHECK(std::vector<std::string>(e.end() - 2, e.end()) ==
+          std::vector<std::string>{"drive NONE", "nav cancel"});
     const auto st = peers.statuses().back();
     CHECK(st.detail().to_string() == "cancelled in GOING_TO_COUNTER: cancelled by the user");
   }
@@ -131,7 +150,8 @@ TEST_CASE("over DDS: a missing cup fails the errand with its reason; cancel stop
   peers.attendant_gives_cup = false;
   REQUIRE(start_order(orders, peers, 32));
   REQUIRE(eventually([&] { return peers.finished(32); }, 10s));
-  CHECK(peers.statuses().back().detail().to_string() == "failed in WAITING_FOR_CUP: no cup in the holder after 1.5 s");
+  CHECK(peers.statuses().back().detail().to_string() ==
+        "failed in WAITING_FOR_CUP: no cup in the holder after 1.5 s");
   REQUIRE(eventually([&] {
     const auto e = peers.event_names();
     return !e.empty() && e.back() == "line cancel";
@@ -144,9 +164,9 @@ TEST_CASE("config/sim_coffee.yaml parses and names every component of the errand
   CHECK(cfg.simulated_clock);
   std::vector<std::string> libraries;
   for (const auto& c : cfg.components) libraries.push_back(c.library);
-  const std::vector<std::string> expected = {"simulator",       "base_driver", "head_driver", "speech",
-                                             "cup_camera",      "stereo_camera", "people_detector",
-                                             "cup_detector",    "localizer",   "navigator",   "stand_in_line",
-                                             "drive_mux",       "errand"};
+  const std::vector<std::string> expected = {
+      "simulator",     "base_driver",     "head_driver",  "speech",    "cup_camera",
+      "stereo_camera", "people_detector", "cup_detector", "localizer", "navigator",
+      "stand_in_line", "drive_mux",       "errand"};
   CHECK(libraries == expected);
 }

@@ -15,9 +15,12 @@ namespace {
 
 const char* owner_name(le::DriveOwner o) {
   switch (o) {
-    case le::DriveOwner::kNone: return "NONE";
-    case le::DriveOwner::kNavigator: return "NAVIGATOR";
-    case le::DriveOwner::kStandInLine: return "STAND_IN_LINE";
+    case le::DriveOwner::kNone:
+      return "NONE";
+    case le::DriveOwner::kNavigator:
+      return "NAVIGATOR";
+    case le::DriveOwner::kStandInLine:
+      return "STAND_IN_LINE";
   }
   return "?";
 }
@@ -231,19 +234,28 @@ TEST_CASE("the whole of Table 2: goals, tasks, speech and drive selections in or
   CHECK(f.out.last().detail == "delivered");
   CHECK_FALSE(f.errand.busy());
 
-  const std::vector<std::string> expected = {
-      "drive NONE",
-      "drive NAVIGATOR", "nav go",
-      "drive STAND_IN_LINE", "line start",
-      "cup reference", "say Hello. One coffee, please.",
-      "say Thank you! Please put it on my tab.",
-      "line leave",
-      "drive NAVIGATOR", "nav go",
-      "drive NONE", "say I am back with your coffee."};
+  const std::vector<std::string> expected = {"drive NONE",
+                                             "drive NAVIGATOR",
+                                             "nav go",
+                                             "drive STAND_IN_LINE",
+                                             "line start",
+                                             "cup reference",
+                                             "say Hello. One coffee, please.",
+                                             "say Thank you! Please put it on my tab.",
+                                             "line leave",
+                                             "drive NAVIGATOR",
+                                             "nav go",
+                                             "drive NONE",
+                                             "say I am back with your coffee."};
   CHECK(f.out.log == expected);
-  const std::vector<le::Phase> expected_phases = {
-      le::Phase::kIdle,    le::Phase::kGoingToCounter, le::Phase::kFindingEndOfLine, le::Phase::kInLine,
-      le::Phase::kOrdering, le::Phase::kWaitingForCup, le::Phase::kReturning,        le::Phase::kDone};
+  const std::vector<le::Phase> expected_phases = {le::Phase::kIdle,
+                                                  le::Phase::kGoingToCounter,
+                                                  le::Phase::kFindingEndOfLine,
+                                                  le::Phase::kInLine,
+                                                  le::Phase::kOrdering,
+                                                  le::Phase::kWaitingForCup,
+                                                  le::Phase::kReturning,
+                                                  le::Phase::kDone};
   CHECK(phases == expected_phases);
   // Progress never goes backwards.
   for (std::size_t i = 1; i < f.out.statuses.size(); ++i) {
@@ -257,7 +269,9 @@ TEST_CASE("the whole of Table 2: goals, tasks, speech and drive selections in or
   CHECK(f.order(8));
 }
 
-TEST_CASE("the order's own phrase, point of service and return pose are used; else where the order came") {
+TEST_CASE(
+    "the order's own phrase, point of service and return pose are used; else where the order "
+    "came") {
   Fixture f;
   f.errand.on_pose({3.0, 4.0, 0.5}, f.now);
   le::Order o;
@@ -307,7 +321,7 @@ TEST_CASE("orders are refused with a reason: busy, id 0, cup already aboard, no 
   CHECK(f.out.last().order_id == 5);  // then the current errand's status again
   CHECK(f.out.last().phase == le::Phase::kGoingToCounter);
   CHECK(f.out.log.size() == before);  // nothing was sent for the refused order
-  CHECK(f.order(5));                   // the current order again: only its status again
+  CHECK(f.order(5));                  // the current order again: only its status again
   CHECK(f.out.last().order_id == 5);
   CHECK(f.out.log.size() == before);
 
@@ -320,12 +334,15 @@ TEST_CASE("orders are refused with a reason: busy, id 0, cup already aboard, no 
   c.default_return_pose.reset();
   Fixture h(c);
   CHECK_FALSE(h.order(4));
-  CHECK(h.out.statuses[h.out.statuses.size() - 2].detail.find("no return pose") != std::string::npos);
+  CHECK(h.out.statuses[h.out.statuses.size() - 2].detail.find("no return pose") !=
+        std::string::npos);
   h.errand.on_pose({1.0, 1.0, 0.0}, h.now);
   CHECK(h.order(4));
 }
 
-TEST_CASE("navigation failures: aborted (after one retry), rejected, cancelled by the navigator, no answer") {
+TEST_CASE(
+    "navigation failures: aborted (after one retry), rejected, cancelled by the navigator, no "
+    "answer") {
   SECTION("aborted twice: one retry, then FAILED with the reason") {
     Fixture f;
     f.run_to(le::Step::kGoingToCounter);
@@ -336,7 +353,8 @@ TEST_CASE("navigation failures: aborted (after one retry), rejected, cancelled b
     CHECK(f.out.last().detail.find("trying again") != std::string::npos);
     f.nav(le::NavState::kAborted, -1, "path blocked");
     CHECK(f.out.last().phase == le::Phase::kFailed);
-    CHECK(f.out.last().detail == "failed in GOING_TO_COUNTER: navigation to the counter aborted: path blocked");
+    CHECK(f.out.last().detail ==
+          "failed in GOING_TO_COUNTER: navigation to the counter aborted: path blocked");
     CHECK(f.out.owner == le::DriveOwner::kNone);
   }
   SECTION("rejected") {
@@ -344,7 +362,8 @@ TEST_CASE("navigation failures: aborted (after one retry), rejected, cancelled b
     f.run_to(le::Step::kGoingToCounter);
     f.nav(le::NavState::kRejected, -1, "goal in an obstacle");
     CHECK(f.out.last().phase == le::Phase::kFailed);
-    CHECK(f.out.last().detail.find("rejected the goal to the counter: goal in an obstacle") != std::string::npos);
+    CHECK(f.out.last().detail.find("rejected the goal to the counter: goal in an obstacle") !=
+          std::string::npos);
   }
   SECTION("a status for another goal id is ignored") {
     Fixture f;
@@ -352,7 +371,8 @@ TEST_CASE("navigation failures: aborted (after one retry), rejected, cancelled b
     f.errand.on_nav({f.out.nav.goal_id + 100, le::NavState::kAborted, -1, "not ours"}, f.now);
     CHECK(f.out.last().phase == le::Phase::kGoingToCounter);
   }
-  SECTION("the navigator never answers: FAILED after the response timeout, and the goal is cancelled") {
+  SECTION(
+      "the navigator never answers: FAILED after the response timeout, and the goal is cancelled") {
     Fixture f;
     f.run_to(le::Step::kGoingToCounter);
     f.advance(1s);
@@ -369,24 +389,28 @@ TEST_CASE("navigation failures: aborted (after one retry), rejected, cancelled b
     f.run_to(le::Step::kReturning);
     f.nav(le::NavState::kCancelled, -1, "operator");
     CHECK(f.out.last().phase == le::Phase::kFailed);
-    CHECK(f.out.last().detail == "failed in RETURNING: the navigator cancelled the goal to the return pose: operator");
+    CHECK(f.out.last().detail ==
+          "failed in RETURNING: the navigator cancelled the goal to the return pose: operator");
   }
 }
 
-TEST_CASE("line failures: FAILED, CANCELLED and LEFT unasked stop the errand; no answer times out") {
+TEST_CASE(
+    "line failures: FAILED, CANCELLED and LEFT unasked stop the errand; no answer times out") {
   SECTION("failed while finding the end of the line") {
     Fixture f;
     f.run_to(le::Step::kFindingEndOfLine);
     f.line(le::LineState::kFailed, 0, "no line direction");
     CHECK(f.out.last().phase == le::Phase::kFailed);
-    CHECK(f.out.last().detail == "failed in FINDING_END_OF_LINE: standing in line failed: no line direction");
+    CHECK(f.out.last().detail ==
+          "failed in FINDING_END_OF_LINE: standing in line failed: no line direction");
     CHECK(f.out.owner == le::DriveOwner::kNone);
   }
   SECTION("cancelled by stand_in_line while in line") {
     Fixture f;
     f.run_to(le::Step::kInLine);
     f.line(le::LineState::kCancelled, 0, "bumped");
-    CHECK(f.out.last().detail.find("stand_in_line cancelled the task: bumped") != std::string::npos);
+    CHECK(f.out.last().detail.find("stand_in_line cancelled the task: bumped") !=
+          std::string::npos);
   }
   SECTION("left the line without LEAVE while waiting for the cup") {
     Fixture f;
@@ -404,13 +428,15 @@ TEST_CASE("line failures: FAILED, CANCELLED and LEFT unasked stop the errand; no
   }
 }
 
-TEST_CASE("speech: a failed order fails the errand; once the cup is aboard speech problems do not") {
+TEST_CASE(
+    "speech: a failed order fails the errand; once the cup is aboard speech problems do not") {
   SECTION("the order cannot be said") {
     Fixture f;
     f.run_to(le::Step::kOrdering);
     f.speech(le::SpeechState::kFailed, "no audio device");
     CHECK(f.out.last().phase == le::Phase::kFailed);
-    CHECK(f.out.last().detail == "failed in ORDERING: could not place the order: speech failed: no audio device");
+    CHECK(f.out.last().detail ==
+          "failed in ORDERING: could not place the order: speech failed: no audio device");
     CHECK(f.out.log.back() == "line cancel");  // the place in line is given up
   }
   SECTION("thanks and announcement fail: DONE anyway, with the notes") {
@@ -423,7 +449,8 @@ TEST_CASE("speech: a failed order fails the errand; once the cup is aboard speec
     f.speech(le::SpeechState::kFailed, "busy");
     CHECK(f.out.last().phase == le::Phase::kDone);
     CHECK(f.out.last().detail ==
-          "delivered (thanks not said (speech was cancelled); arrival not announced (speech failed: busy))");
+          "delivered (thanks not said (speech was cancelled); arrival not announced (speech "
+          "failed: busy))");
   }
   SECTION("a speech status for another request is ignored") {
     Fixture f;
@@ -441,10 +468,13 @@ TEST_CASE("every step times out after its own parameter, with the reason") {
   };
   // test_config(): counter 100 s, end of line 50 s, in line 200 s, speech 10 s, cup 60 s.
   const std::vector<Case> cases = {
-      {le::Step::kGoingToCounter, 101s, "failed in GOING_TO_COUNTER: not at the counter after 100 s"},
+      {le::Step::kGoingToCounter, 101s,
+       "failed in GOING_TO_COUNTER: not at the counter after 100 s"},
       {le::Step::kInLine, 201s, "failed in IN_LINE: not at the head of the line after 200 s"},
-      {le::Step::kOrdering, 11s, "failed in ORDERING: the order was not said to the end after 10 s"},
-      {le::Step::kWaitingForCup, 61s, "failed in WAITING_FOR_CUP: no cup/state from the cup detector after 60 s"},
+      {le::Step::kOrdering, 11s,
+       "failed in ORDERING: the order was not said to the end after 10 s"},
+      {le::Step::kWaitingForCup, 61s,
+       "failed in WAITING_FOR_CUP: no cup/state from the cup detector after 60 s"},
       {le::Step::kReturning, 101s, "failed in RETURNING: not back after 100 s"},
   };
   for (const auto& c : cases) {
@@ -453,7 +483,8 @@ TEST_CASE("every step times out after its own parameter, with the reason") {
     f.run_to(c.step);
     REQUIRE(f.errand.step() == c.step);
     // Keep the navigator's answers coming so that only the step timeout can fire.
-    if (c.step == le::Step::kGoingToCounter || c.step == le::Step::kReturning) f.nav(le::NavState::kActive, 5.0);
+    if (c.step == le::Step::kGoingToCounter || c.step == le::Step::kReturning)
+      f.nav(le::NavState::kActive, 5.0);
     f.advance(c.wait - 2s);
     CHECK(f.errand.step() == c.step);
     f.advance(2s);
@@ -468,7 +499,8 @@ TEST_CASE("every step times out after its own parameter, with the reason") {
     f.advance(49s);
     CHECK(f.errand.step() == le::Step::kFindingEndOfLine);
     f.advance(2s);
-    CHECK(f.out.last().detail == "failed in FINDING_END_OF_LINE: end of the line not found after 50 s");
+    CHECK(f.out.last().detail ==
+          "failed in FINDING_END_OF_LINE: end of the line not found after 50 s");
     CHECK(f.out.log.back() == "line cancel");
   }
   SECTION("waiting for the cup, with the detector heard") {
@@ -478,7 +510,8 @@ TEST_CASE("every step times out after its own parameter, with the reason") {
     f.advance(61s);
     CHECK(f.out.last().detail == "failed in WAITING_FOR_CUP: no cup in the holder after 60 s");
   }
-  SECTION("thanks and the announcement time out: the utterances are cancelled, the errand goes on") {
+  SECTION(
+      "thanks and the announcement time out: the utterances are cancelled, the errand goes on") {
     Fixture f;
     f.run_to(le::Step::kThanking);
     auto n = f.out.log.size();
@@ -490,7 +523,8 @@ TEST_CASE("every step times out after its own parameter, with the reason") {
     f.advance(11s);
     CHECK(f.out.since(n) == std::vector<std::string>{"speech cancel"});
     CHECK(f.out.last().phase == le::Phase::kDone);
-    CHECK(f.out.last().detail == "delivered (thanks not finished after 10 s; announcement not finished after 10 s)");
+    CHECK(f.out.last().detail ==
+          "delivered (thanks not finished after 10 s; announcement not finished after 10 s)");
   }
   SECTION("stand_in_line does not confirm LEAVE: cancelled, and the robot goes back anyway") {
     Fixture f;

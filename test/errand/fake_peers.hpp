@@ -10,8 +10,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -28,7 +28,7 @@ class FakePeers {
     std::string what;
   };
 
-  std::atomic<bool> navigator_succeeds{true};  // false: goals stay ACTIVE
+  std::atomic<bool> navigator_succeeds{true};   // false: goals stay ACTIVE
   std::atomic<bool> attendant_gives_cup{true};  // false: no cup ever comes
 
   explicit FakePeers(Observer& obs) : ctx_(obs.context) {
@@ -36,14 +36,18 @@ class FakePeers {
     line_status_ = ctx_.publisher(topics::kLineStatus);
     cup_state_ = ctx_.publisher(topics::kCupState);
     pose_ = ctx_.publisher(topics::kNavPose);
-    subs_.push_back(ctx_.subscribe(topics::kNavGoal, [this](const msg::NavGoal& g) { on_goal(g); }));
-    subs_.push_back(ctx_.subscribe(topics::kLineTask, [this](const msg::LineTask& t) { on_task(t); }));
+    subs_.push_back(
+        ctx_.subscribe(topics::kNavGoal, [this](const msg::NavGoal& g) { on_goal(g); }));
+    subs_.push_back(
+        ctx_.subscribe(topics::kLineTask, [this](const msg::LineTask& t) { on_task(t); }));
     subs_.push_back(ctx_.subscribe(topics::kDriveSelect, [this](const msg::DriveSelect& d) {
-      static const char* names[] = {"NONE", "TELEOP", "NAVIGATOR", "STAND_IN_LINE", "ERRAND", "SAFETY"};
+      static const char* names[] = {"NONE",          "TELEOP", "NAVIGATOR",
+                                    "STAND_IN_LINE", "ERRAND", "SAFETY"};
       record(d.header(), std::string("drive ") + (d.owner() < 6 ? names[d.owner()] : "?"));
     }));
     subs_.push_back(ctx_.subscribe(topics::kSpeechRequest, [this](const msg::SpeechRequest& r) {
-      record(r.header(), r.action() == msg::SPEECH_ACTION_SAY ? "say " + r.text().to_string() : "speech cancel");
+      record(r.header(), r.action() == msg::SPEECH_ACTION_SAY ? "say " + r.text().to_string()
+                                                              : "speech cancel");
     }));
     subs_.push_back(ctx_.subscribe(topics::kCupCommand, [this](const msg::CupCommand& c) {
       record(c.header(), "cup reference");
@@ -86,7 +90,8 @@ class FakePeers {
   std::vector<Event> events() const {
     std::lock_guard<std::mutex> lock(m_);
     std::vector<Event> out = events_;
-    std::stable_sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.stamp_ns < b.stamp_ns; });
+    std::stable_sort(out.begin(), out.end(),
+                     [](const Event& a, const Event& b) { return a.stamp_ns < b.stamp_ns; });
     return out;
   }
   std::vector<std::string> event_names() const {
@@ -103,7 +108,9 @@ class FakePeers {
     for (const auto& s : statuses()) {
       if (s.order_id() != order_id) continue;
       if (s.phase() == msg::ERRAND_PHASE_DONE) return true;
-      if (s.phase() == msg::ERRAND_PHASE_FAILED && s.detail().to_string().rfind("order refused", 0) != 0) return true;
+      if (s.phase() == msg::ERRAND_PHASE_FAILED &&
+          s.detail().to_string().rfind("order refused", 0) != 0)
+        return true;
     }
     return false;
   }
@@ -158,7 +165,8 @@ class FakePeers {
     after(std::chrono::milliseconds(40), [this, id] { nav(id, msg::NAV_STATE_ACTIVE, 10.0f); });
     after(std::chrono::milliseconds(120), [this, id] { nav(id, msg::NAV_STATE_ACTIVE, 4.0f); });
     if (navigator_succeeds) {
-      after(std::chrono::milliseconds(200), [this, id] { nav(id, msg::NAV_STATE_SUCCEEDED, 0.0f); });
+      after(std::chrono::milliseconds(200),
+            [this, id] { nav(id, msg::NAV_STATE_SUCCEEDED, 0.0f); });
     }
   }
   void line(std::uint32_t id, std::uint8_t state, std::uint32_t ahead) {
@@ -175,11 +183,16 @@ class FakePeers {
     record(t.header(), std::string("line ") + (t.action() < 4 ? names[t.action()] : "?"));
     if (t.action() == msg::LINE_ACTION_START) {
       int ms = 0;
-      for (auto [state, ahead] : std::vector<std::pair<std::uint8_t, std::uint32_t>>{
-               {msg::LINE_STATE_APPROACHING, 0}, {msg::LINE_STATE_SEARCHING, 0}, {msg::LINE_STATE_JOINING, 0},
-               {msg::LINE_STATE_IN_LINE, 2}, {msg::LINE_STATE_IN_LINE, 1}, {msg::LINE_STATE_AT_HEAD, 0}}) {
+      for (auto [state, ahead] :
+           std::vector<std::pair<std::uint8_t, std::uint32_t>>{{msg::LINE_STATE_APPROACHING, 0},
+                                                               {msg::LINE_STATE_SEARCHING, 0},
+                                                               {msg::LINE_STATE_JOINING, 0},
+                                                               {msg::LINE_STATE_IN_LINE, 2},
+                                                               {msg::LINE_STATE_IN_LINE, 1},
+                                                               {msg::LINE_STATE_AT_HEAD, 0}}) {
         ms += 60;
-        after(std::chrono::milliseconds(ms), [this, id, state = state, ahead = ahead] { line(id, state, ahead); });
+        after(std::chrono::milliseconds(ms),
+              [this, id, state = state, ahead = ahead] { line(id, state, ahead); });
       }
     } else if (t.action() == msg::LINE_ACTION_LEAVE) {
       after(std::chrono::milliseconds(60), [this, id] { line(id, msg::LINE_STATE_LEFT, 0); });

@@ -27,16 +27,22 @@ int main(int argc, char** argv) {
     c.height_px = w * 3 / 4;
     c.focal_px = 140.0 * w / 160.0;
     std::vector<lr::Image8> images;
-    for (int i = 0; i < 10; ++i) images.push_back(lr::render_cup_holder(i >= 7, static_cast<std::uint64_t>(i), c));
+    for (int i = 0; i < 10; ++i)
+      images.push_back(lr::render_cup_holder(i >= 7, static_cast<std::uint64_t>(i), c));
     cd::ChangeDetector d(cd::DetectorConfig{});
-    auto feed = [&](const lr::Image8& im) { return d.process({im.width, im.height, im.width, im.data.data()}); };
+    auto feed = [&](const lr::Image8& im) {
+      return d.process({im.width, im.height, im.width, im.data.data()});
+    };
     for (int i = 0; i < 3; ++i) feed(images[static_cast<std::size_t>(i)]);
     const std::clock_t c0 = std::clock();
     int present = 0;
-    for (int i = 0; i < frames; ++i) present += feed(images[3 + static_cast<std::size_t>(i % 7)]).cup_present ? 1 : 0;
+    for (int i = 0; i < frames; ++i)
+      present += feed(images[3 + static_cast<std::size_t>(i % 7)]).cup_present ? 1 : 0;
     const double ms = 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC / frames;
-    std::printf("%4d x %3d: %6.2f ms CPU per frame, %5.1f %% of the 5 Hz period (%d of %d frames with a cup)\n", w,
-                w * 3 / 4, ms, 100.0 * ms / kPeriodMs, present, frames);
+    std::printf(
+        "%4d x %3d: %6.2f ms CPU per frame, %5.1f %% of the 5 Hz period (%d of %d frames with a "
+        "cup)\n",
+        w, w * 3 / 4, ms, 100.0 * ms / kPeriodMs, present, frames);
   }
   return 0;
 }

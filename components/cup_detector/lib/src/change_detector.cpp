@@ -22,14 +22,18 @@ void DetectorConfig::validate() const {
   };
   unit(roi_x, "roi_x");
   unit(roi_y, "roi_y");
-  if (!(roi_width > 0.0 && roi_x + roi_width <= 1.0 + 1e-9)) bad("roi_width", "> 0 with roi_x + roi_width <= 1");
-  if (!(roi_height > 0.0 && roi_y + roi_height <= 1.0 + 1e-9)) bad("roi_height", "> 0 with roi_y + roi_height <= 1");
+  if (!(roi_width > 0.0 && roi_x + roi_width <= 1.0 + 1e-9))
+    bad("roi_width", "> 0 with roi_x + roi_width <= 1");
+  if (!(roi_height > 0.0 && roi_y + roi_height <= 1.0 + 1e-9))
+    bad("roi_height", "> 0 with roi_y + roi_height <= 1");
   if (!(blur_sigma_px >= 0.0 && blur_sigma_px <= 20.0)) bad("blur_sigma_px", "in [0, 20]");
   if (!(noise_floor > 0.0 && noise_floor <= 50.0)) bad("noise_floor", "in (0, 50]");
   if (!(residual_k >= 1.0 && residual_k <= 50.0)) bad("residual_k", "in [1, 50]");
-  if (!(full_score_fraction > 0.0 && full_score_fraction <= 1.0)) bad("full_score_fraction", "in (0, 1]");
+  if (!(full_score_fraction > 0.0 && full_score_fraction <= 1.0))
+    bad("full_score_fraction", "in (0, 1]");
   if (!(threshold > 0.0 && threshold <= 1.0)) bad("threshold", "in (0, 1]");
-  if (!(release_threshold >= 0.0 && release_threshold < threshold)) bad("release_threshold", "in [0, threshold)");
+  if (!(release_threshold >= 0.0 && release_threshold < threshold))
+    bad("release_threshold", "in [0, threshold)");
   if (debounce_frames < 1 || debounce_frames > 1000) bad("debounce_frames", "in [1, 1000]");
   if (reference_frames < 1 || reference_frames > 100) bad("reference_frames", "in [1, 100]");
   if (rereference_frames < 0) bad("rereference_frames", ">= 0");
@@ -37,10 +41,10 @@ void DetectorConfig::validate() const {
 
 struct ChangeDetector::Impl {
   DetectorConfig cfg;
-  cv::Mat reference;            // CV_32F, ROI size
-  cv::Mat accumulator;          // while taking a reference
+  cv::Mat reference;    // CV_32F, ROI size
+  cv::Mat accumulator;  // while taking a reference
   int accumulated = 0;
-  std::deque<cv::Mat> recent;   // the last quiet frames (for re-referencing)
+  std::deque<cv::Mat> recent;  // the last quiet frames (for re-referencing)
   int image_width = 0, image_height = 0;
   bool valid = false;
   bool present = false;
@@ -74,7 +78,8 @@ struct ChangeDetector::Impl {
   // Fits ref ~ gain * cur + offset robustly; returns the residuals' robust sigma.
   double fit(const cv::Mat& cur, double& gain, double& offset) const {
     const int n = cur.rows * cur.cols;
-    const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(n / 3000.0))));  // ~3000 samples
+    const int stride =
+        std::max(1, static_cast<int>(std::ceil(std::sqrt(n / 3000.0))));  // ~3000 samples
     std::vector<float> xs, ys;
     xs.reserve(static_cast<std::size_t>(n / stride + 1));
     ys.reserve(xs.capacity());
@@ -168,7 +173,8 @@ Result ChangeDetector::process(const ImageView& image) {
   if (image.data == nullptr || image.width <= 0 || image.height <= 0) {
     throw std::invalid_argument("cup detector: empty image");
   }
-  if (image.step < image.width) throw std::invalid_argument("cup detector: image step smaller than its width");
+  if (image.step < image.width)
+    throw std::invalid_argument("cup detector: image step smaller than its width");
   Impl& s = *impl_;
   const DetectorConfig& cfg = s.cfg;
   if (image.width != s.image_width || image.height != s.image_height) {
@@ -200,8 +206,10 @@ Result ChangeDetector::process(const ImageView& image) {
   const double sigma = s.fit(cur, gain, offset);
   cv::Mat residual = cur * gain + offset - s.reference;
   cv::Mat changed = cv::abs(residual) > cfg.residual_k * sigma;  // CV_8U, 255 where changed
-  cv::morphologyEx(changed, changed, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
-  const double fraction = static_cast<double>(cv::countNonZero(changed)) / static_cast<double>(changed.total());
+  cv::morphologyEx(changed, changed, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  const double fraction =
+      static_cast<double>(cv::countNonZero(changed)) / static_cast<double>(changed.total());
   const double score = std::clamp(fraction / cfg.full_score_fraction, 0.0, 1.0);
   ++s.evaluated;
 
@@ -226,7 +234,8 @@ Result ChangeDetector::process(const ImageView& image) {
   out.cup_present = s.present;
   out.reference_valid = true;
   out.change_score = score;
-  out.confidence = std::clamp(0.5 + (score - cfg.threshold) / (2.0 * (cfg.threshold - cfg.release_threshold)), 0.0, 1.0);
+  out.confidence = std::clamp(
+      0.5 + (score - cfg.threshold) / (2.0 * (cfg.threshold - cfg.release_threshold)), 0.0, 1.0);
   out.gain = gain;
   out.offset = offset;
   out.frames_evaluated = s.evaluated;

@@ -15,18 +15,30 @@ struct Span {
 };
 Span span_of(Step s) {
   switch (s) {
-    case Step::kIdle: return {0.0, 0.0};
-    case Step::kGoingToCounter: return {0.0, 0.25};
-    case Step::kFindingEndOfLine: return {0.25, 0.35};
-    case Step::kInLine: return {0.35, 0.55};
-    case Step::kOrdering: return {0.55, 0.62};
-    case Step::kWaitingForCup: return {0.62, 0.70};
-    case Step::kThanking: return {0.70, 0.73};
-    case Step::kLeavingLine: return {0.73, 0.75};
-    case Step::kReturning: return {0.75, 0.97};
-    case Step::kAnnouncing: return {0.97, 1.0};
-    case Step::kDone: return {1.0, 1.0};
-    case Step::kFailed: return {0.0, 0.0};
+    case Step::kIdle:
+      return {0.0, 0.0};
+    case Step::kGoingToCounter:
+      return {0.0, 0.25};
+    case Step::kFindingEndOfLine:
+      return {0.25, 0.35};
+    case Step::kInLine:
+      return {0.35, 0.55};
+    case Step::kOrdering:
+      return {0.55, 0.62};
+    case Step::kWaitingForCup:
+      return {0.62, 0.70};
+    case Step::kThanking:
+      return {0.70, 0.73};
+    case Step::kLeavingLine:
+      return {0.73, 0.75};
+    case Step::kReturning:
+      return {0.75, 0.97};
+    case Step::kAnnouncing:
+      return {0.97, 1.0};
+    case Step::kDone:
+      return {1.0, 1.0};
+    case Step::kFailed:
+      return {0.0, 0.0};
   }
   return {0.0, 0.0};
 }
@@ -48,66 +60,105 @@ bool finite(const Pose2& p) {
 
 const char* to_string(Phase p) {
   switch (p) {
-    case Phase::kIdle: return "IDLE";
-    case Phase::kGoingToCounter: return "GOING_TO_COUNTER";
-    case Phase::kFindingEndOfLine: return "FINDING_END_OF_LINE";
-    case Phase::kInLine: return "IN_LINE";
-    case Phase::kOrdering: return "ORDERING";
-    case Phase::kWaitingForCup: return "WAITING_FOR_CUP";
-    case Phase::kReturning: return "RETURNING";
-    case Phase::kDone: return "DONE";
-    case Phase::kFailed: return "FAILED";
+    case Phase::kIdle:
+      return "IDLE";
+    case Phase::kGoingToCounter:
+      return "GOING_TO_COUNTER";
+    case Phase::kFindingEndOfLine:
+      return "FINDING_END_OF_LINE";
+    case Phase::kInLine:
+      return "IN_LINE";
+    case Phase::kOrdering:
+      return "ORDERING";
+    case Phase::kWaitingForCup:
+      return "WAITING_FOR_CUP";
+    case Phase::kReturning:
+      return "RETURNING";
+    case Phase::kDone:
+      return "DONE";
+    case Phase::kFailed:
+      return "FAILED";
   }
   return "?";
 }
 
 const char* to_string(Step s) {
   switch (s) {
-    case Step::kIdle: return "idle";
-    case Step::kGoingToCounter: return "going_to_counter";
-    case Step::kFindingEndOfLine: return "finding_end_of_line";
-    case Step::kInLine: return "in_line";
-    case Step::kOrdering: return "ordering";
-    case Step::kWaitingForCup: return "waiting_for_cup";
-    case Step::kThanking: return "thanking";
-    case Step::kLeavingLine: return "leaving_line";
-    case Step::kReturning: return "returning";
-    case Step::kAnnouncing: return "announcing";
-    case Step::kDone: return "done";
-    case Step::kFailed: return "failed";
+    case Step::kIdle:
+      return "idle";
+    case Step::kGoingToCounter:
+      return "going_to_counter";
+    case Step::kFindingEndOfLine:
+      return "finding_end_of_line";
+    case Step::kInLine:
+      return "in_line";
+    case Step::kOrdering:
+      return "ordering";
+    case Step::kWaitingForCup:
+      return "waiting_for_cup";
+    case Step::kThanking:
+      return "thanking";
+    case Step::kLeavingLine:
+      return "leaving_line";
+    case Step::kReturning:
+      return "returning";
+    case Step::kAnnouncing:
+      return "announcing";
+    case Step::kDone:
+      return "done";
+    case Step::kFailed:
+      return "failed";
   }
   return "?";
 }
 
 const char* to_string(LineState s) {
   switch (s) {
-    case LineState::kIdle: return "IDLE";
-    case LineState::kApproaching: return "APPROACHING";
-    case LineState::kSearching: return "SEARCHING";
-    case LineState::kJoining: return "JOINING";
-    case LineState::kInLine: return "IN_LINE";
-    case LineState::kAtHead: return "AT_HEAD";
-    case LineState::kLeft: return "LEFT";
-    case LineState::kFailed: return "FAILED";
-    case LineState::kCancelled: return "CANCELLED";
+    case LineState::kIdle:
+      return "IDLE";
+    case LineState::kApproaching:
+      return "APPROACHING";
+    case LineState::kSearching:
+      return "SEARCHING";
+    case LineState::kJoining:
+      return "JOINING";
+    case LineState::kInLine:
+      return "IN_LINE";
+    case LineState::kAtHead:
+      return "AT_HEAD";
+    case LineState::kLeft:
+      return "LEFT";
+    case LineState::kFailed:
+      return "FAILED";
+    case LineState::kCancelled:
+      return "CANCELLED";
   }
   return "?";
 }
 
 Phase phase_of(Step s) {
   switch (s) {
-    case Step::kIdle: return Phase::kIdle;
-    case Step::kGoingToCounter: return Phase::kGoingToCounter;
-    case Step::kFindingEndOfLine: return Phase::kFindingEndOfLine;
-    case Step::kInLine: return Phase::kInLine;
-    case Step::kOrdering: return Phase::kOrdering;
+    case Step::kIdle:
+      return Phase::kIdle;
+    case Step::kGoingToCounter:
+      return Phase::kGoingToCounter;
+    case Step::kFindingEndOfLine:
+      return Phase::kFindingEndOfLine;
+    case Step::kInLine:
+      return Phase::kInLine;
+    case Step::kOrdering:
+      return Phase::kOrdering;
     case Step::kWaitingForCup:
-    case Step::kThanking: return Phase::kWaitingForCup;
+    case Step::kThanking:
+      return Phase::kWaitingForCup;
     case Step::kLeavingLine:
     case Step::kReturning:
-    case Step::kAnnouncing: return Phase::kReturning;
-    case Step::kDone: return Phase::kDone;
-    case Step::kFailed: return Phase::kFailed;
+    case Step::kAnnouncing:
+      return Phase::kReturning;
+    case Step::kDone:
+      return Phase::kDone;
+    case Step::kFailed:
+      return Phase::kFailed;
   }
   return Phase::kFailed;
 }
@@ -118,15 +169,19 @@ void Config::validate() const {
   };
   if (!finite(approach_pose)) bad("approach_pose", "must be finite");
   if (!finite(point_of_service)) bad("point_of_service", "must be finite");
-  if (default_return_pose && !finite(*default_return_pose)) bad("default_return_pose", "must be finite");
+  if (default_return_pose && !finite(*default_return_pose))
+    bad("default_return_pose", "must be finite");
   if (!(xy_tolerance_m > 0.0)) bad("xy_tolerance_m", "must be > 0");
   if (!(max_v_mps >= 0.0)) bad("max_v_mps", "must be >= 0");
   if (nav_retries < 0) bad("nav_retries", "must be >= 0");
-  const std::pair<const char*, Nanos> ts[] = {
-      {"going_to_counter", timeouts.going_to_counter}, {"finding_end_of_line", timeouts.finding_end_of_line},
-      {"in_line", timeouts.in_line},                   {"speech", timeouts.speech},
-      {"waiting_for_cup", timeouts.waiting_for_cup},   {"leaving_line", timeouts.leaving_line},
-      {"returning", timeouts.returning},               {"response", timeouts.response}};
+  const std::pair<const char*, Nanos> ts[] = {{"going_to_counter", timeouts.going_to_counter},
+                                              {"finding_end_of_line", timeouts.finding_end_of_line},
+                                              {"in_line", timeouts.in_line},
+                                              {"speech", timeouts.speech},
+                                              {"waiting_for_cup", timeouts.waiting_for_cup},
+                                              {"leaving_line", timeouts.leaving_line},
+                                              {"returning", timeouts.returning},
+                                              {"response", timeouts.response}};
   for (const auto& [name, d] : ts) {
     if (d <= Nanos(0)) bad(std::string("timeouts.") + name, "must be > 0");
   }
@@ -139,7 +194,9 @@ Errand::Errand(Config config, Outputs& outputs) : config_(std::move(config)), ou
   ids_ = config_.id_base;
 }
 
-bool Errand::busy() const { return step_ != Step::kIdle && step_ != Step::kDone && step_ != Step::kFailed; }
+bool Errand::busy() const {
+  return step_ != Step::kIdle && step_ != Step::kDone && step_ != Step::kFailed;
+}
 
 std::uint32_t Errand::next_id() {
   if (++ids_ == 0) ids_ = 1;
@@ -149,7 +206,8 @@ std::uint32_t Errand::next_id() {
 std::string Errand::fill(const std::string& text) const {
   std::string out = text;
   const std::string key = "{item}";
-  for (auto pos = out.find(key); pos != std::string::npos; pos = out.find(key, pos + order_.item.size())) {
+  for (auto pos = out.find(key); pos != std::string::npos;
+       pos = out.find(key, pos + order_.item.size())) {
     out.replace(pos, key.size(), order_.item);
   }
   return out;
@@ -158,16 +216,24 @@ std::string Errand::fill(const std::string& text) const {
 Nanos Errand::timeout_of(Step s) const {
   const auto& t = config_.timeouts;
   switch (s) {
-    case Step::kGoingToCounter: return t.going_to_counter;
-    case Step::kFindingEndOfLine: return t.finding_end_of_line;
-    case Step::kInLine: return t.in_line;
+    case Step::kGoingToCounter:
+      return t.going_to_counter;
+    case Step::kFindingEndOfLine:
+      return t.finding_end_of_line;
+    case Step::kInLine:
+      return t.in_line;
     case Step::kOrdering:
     case Step::kThanking:
-    case Step::kAnnouncing: return t.speech;
-    case Step::kWaitingForCup: return t.waiting_for_cup;
-    case Step::kLeavingLine: return t.leaving_line;
-    case Step::kReturning: return t.returning;
-    default: return Nanos::max();
+    case Step::kAnnouncing:
+      return t.speech;
+    case Step::kWaitingForCup:
+      return t.waiting_for_cup;
+    case Step::kLeavingLine:
+      return t.leaving_line;
+    case Step::kReturning:
+      return t.returning;
+    default:
+      return Nanos::max();
   }
 }
 
@@ -242,13 +308,15 @@ bool Errand::order(const Order& o, Nanos now) {
     return true;
   }
   if (busy()) return refuse("busy with order " + std::to_string(status_.order_id));
-  if (o.point_of_service && !finite(*o.point_of_service)) return refuse("point_of_service is not finite");
+  if (o.point_of_service && !finite(*o.point_of_service))
+    return refuse("point_of_service is not finite");
   if (last_cup_ && last_cup_->cup_present) return refuse("the cup holder is not empty");
   std::optional<Pose2> back = o.return_pose;
   if (back && !finite(*back)) return refuse("return_pose is not finite");
   if (!back) back = last_pose_;
   if (!back) back = config_.default_return_pose;
-  if (!back) return refuse("no return pose: none in the order, no nav/pose yet, no default_return_place");
+  if (!back)
+    return refuse("no return pose: none in the order, no nav/pose yet, no default_return_place");
 
   order_ = o;
   if (order_.item.empty()) order_.item = "coffee";
@@ -322,13 +390,16 @@ void Errand::on_nav(const NavUpdate& u, Nanos now) {
   if (!to_counter && step_ != Step::kReturning) return;
   const std::string where = to_counter ? "the counter" : "the return pose";
   switch (u.state) {
-    case NavState::kNone: return;
+    case NavState::kNone:
+      return;
     case NavState::kAccepted:
     case NavState::kActive: {
       goal_answered_ = true;
       if (u.distance_remaining_m >= 0.0) {
-        if (goal_first_distance_m_ < 0.0) goal_first_distance_m_ = std::max(u.distance_remaining_m, 0.1);
-        const double done = 1.0 - std::clamp(u.distance_remaining_m / goal_first_distance_m_, 0.0, 1.0);
+        if (goal_first_distance_m_ < 0.0)
+          goal_first_distance_m_ = std::max(u.distance_remaining_m, 0.1);
+        const double done =
+            1.0 - std::clamp(u.distance_remaining_m / goal_first_distance_m_, 0.0, 1.0);
         const Span sp = span_of(step_);
         set_progress(std::max(status_.progress, sp.from + done * (sp.to - sp.from)));
         publish_status(false);
@@ -369,7 +440,8 @@ void Errand::on_nav(const NavUpdate& u, Nanos now) {
       return;
     case NavState::kCancelled:
       goal_id_ = 0;
-      fail(now, "the navigator cancelled the goal to " + where + (u.reason.empty() ? "" : ": " + u.reason));
+      fail(now, "the navigator cancelled the goal to " + where +
+                    (u.reason.empty() ? "" : ": " + u.reason));
       return;
   }
 }
@@ -385,7 +457,8 @@ void Errand::on_line(const LineUpdate& u, Nanos now) {
       after_leaving(now, "");
     } else if (u.state == LineState::kFailed || u.state == LineState::kCancelled) {
       task_id_ = 0;
-      after_leaving(now, std::string("stand_in_line ") + to_string(u.state) + " on LEAVE (" + u.detail + ")");
+      after_leaving(
+          now, std::string("stand_in_line ") + to_string(u.state) + " on LEAVE (" + u.detail + ")");
     }
     return;
   }
@@ -408,9 +481,9 @@ void Errand::on_line(const LineUpdate& u, Nanos now) {
       }
       if (step_ == Step::kInLine) {
         const Span sp = span_of(Step::kInLine);
-        const double moved = max_people_ahead_ == 0
-                                 ? 0.0
-                                 : 1.0 - static_cast<double>(u.people_ahead) / (max_people_ahead_ + 1.0);
+        const double moved = max_people_ahead_ == 0 ? 0.0
+                                                    : 1.0 - static_cast<double>(u.people_ahead) /
+                                                                (max_people_ahead_ + 1.0);
         set_progress(std::max(status_.progress, sp.from + moved * (sp.to - sp.from)));
         status_.detail = "in line, " + std::to_string(u.people_ahead) + " ahead";
       }
@@ -448,7 +521,8 @@ void Errand::on_speech(const SpeechUpdate& u, Nanos now) {
   if (!finished && !broken) return;
   speech_id_ = 0;
   const std::string why =
-      std::string(u.state == SpeechState::kFailed ? "failed" : "was cancelled") + (u.detail.empty() ? "" : ": " + u.detail);
+      std::string(u.state == SpeechState::kFailed ? "failed" : "was cancelled") +
+      (u.detail.empty() ? "" : ": " + u.detail);
   switch (step_) {
     case Step::kOrdering:
       if (broken) {
@@ -459,9 +533,14 @@ void Errand::on_speech(const SpeechUpdate& u, Nanos now) {
       enter(Step::kWaitingForCup, now, "order placed; waiting for the cup");
       if (last_cup_ && last_cup_->cup_present) on_cup(*last_cup_, now);
       return;
-    case Step::kThanking: after_thanks(now, finished ? "" : "thanks not said (speech " + why + ")"); return;
-    case Step::kAnnouncing: after_announcement(now, finished ? "" : "arrival not announced (speech " + why + ")"); return;
-    default: return;
+    case Step::kThanking:
+      after_thanks(now, finished ? "" : "thanks not said (speech " + why + ")");
+      return;
+    case Step::kAnnouncing:
+      after_announcement(now, finished ? "" : "arrival not announced (speech " + why + ")");
+      return;
+    default:
+      return;
   }
 }
 
@@ -493,13 +572,15 @@ void Errand::tick(Nanos now) {
   // The navigator and stand_in_line must answer within `response`.
   if (goal_id_ != 0 && !goal_answered_ && now - request_sent_ > config_.timeouts.response) {
     const std::string id = std::to_string(goal_id_);
-    fail(now, "the navigator did not answer goal " + id + " within " + secs_text(config_.timeouts.response));
+    fail(now, "the navigator did not answer goal " + id + " within " +
+                  secs_text(config_.timeouts.response));
     return;
   }
   if (step_ == Step::kFindingEndOfLine && task_id_ != 0 && !task_answered_ &&
       now - request_sent_ > config_.timeouts.response) {
     const std::string id = std::to_string(task_id_);
-    fail(now, "stand_in_line did not answer task " + id + " within " + secs_text(config_.timeouts.response));
+    fail(now, "stand_in_line did not answer task " + id + " within " +
+                  secs_text(config_.timeouts.response));
     return;
   }
   const Nanos limit = timeout_of(step_);
@@ -521,15 +602,28 @@ void Errand::tick(Nanos now) {
       speech_id_ = 0;
       after_announcement(now, "announcement not finished" + after);
       return;
-    case Step::kOrdering: fail(now, "the order was not said to the end" + after); return;
-    case Step::kWaitingForCup:
-      fail(now, std::string(last_cup_ ? "no cup in the holder" : "no cup/state from the cup detector") + after);
+    case Step::kOrdering:
+      fail(now, "the order was not said to the end" + after);
       return;
-    case Step::kGoingToCounter: fail(now, "not at the counter" + after); return;
-    case Step::kFindingEndOfLine: fail(now, "end of the line not found" + after); return;
-    case Step::kInLine: fail(now, "not at the head of the line" + after); return;
-    case Step::kReturning: fail(now, "not back" + after); return;
-    default: return;
+    case Step::kWaitingForCup:
+      fail(now,
+           std::string(last_cup_ ? "no cup in the holder" : "no cup/state from the cup detector") +
+               after);
+      return;
+    case Step::kGoingToCounter:
+      fail(now, "not at the counter" + after);
+      return;
+    case Step::kFindingEndOfLine:
+      fail(now, "end of the line not found" + after);
+      return;
+    case Step::kInLine:
+      fail(now, "not at the head of the line" + after);
+      return;
+    case Step::kReturning:
+      fail(now, "not back" + after);
+      return;
+    default:
+      return;
   }
 }
 

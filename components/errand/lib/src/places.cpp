@@ -18,7 +18,8 @@ Places Places::load(const std::string& path) {
     throw std::runtime_error("places file '" + path + "': malformed YAML: " + e.what());
   }
   const YAML::Node poses = root["poses"];
-  if (!poses || !poses.IsMap()) throw std::runtime_error("places file '" + path + "': no 'poses' map");
+  if (!poses || !poses.IsMap())
+    throw std::runtime_error("places file '" + path + "': no 'poses' map");
   Places out;
   out.file_ = path;
   for (const auto& kv : poses) {
@@ -35,7 +36,8 @@ Places Places::load(const std::string& path) {
         throw std::runtime_error(where + " must be a number");
       }
     };
-    out.poses_[name] = Pose2{number("x_m"), number("y_m"), number("theta_deg") * std::numbers::pi / 180.0};
+    out.poses_[name] =
+        Pose2{number("x_m"), number("y_m"), number("theta_deg") * std::numbers::pi / 180.0};
   }
   return out;
 }
@@ -45,7 +47,8 @@ const Pose2& Places::pose(const std::string& name) const {
   if (it != poses_.end()) return it->second;
   std::string known;
   for (const auto& [n, p] : poses_) known += (known.empty() ? "" : ", ") + n;
-  throw std::runtime_error("places file '" + file_ + "': no place '" + name + "' (it has: " + known + ")");
+  throw std::runtime_error("places file '" + file_ + "': no place '" + name +
+                           "' (it has: " + known + ")");
 }
 
 }  // namespace lineup::errand

@@ -35,15 +35,15 @@ struct ImageView {
 struct DetectorConfig {
   // Region of interest, as fractions of the image (x to the right, y down).
   double roi_x = 0.0, roi_y = 0.0, roi_width = 1.0, roi_height = 1.0;
-  double blur_sigma_px = 1.0;        // Gaussian blur before comparing (0: none)
-  double noise_floor = 1.5;          // grey levels: the residual sigma is never taken below this
-  double residual_k = 5.0;           // changed pixel: |residual| > residual_k x sigma
-  double full_score_fraction = 0.04; // changed fraction of the ROI that scores 1
-  double threshold = 0.5;            // change_score above which a cup is present
-  double release_threshold = 0.25;   // change_score below which the holder is empty again
-  int debounce_frames = 3;           // consecutive frames beyond a threshold to change state
-  int reference_frames = 3;          // frames averaged into a reference
-  int rereference_frames = 50;       // empty and stable this long: new reference (0: never)
+  double blur_sigma_px = 1.0;         // Gaussian blur before comparing (0: none)
+  double noise_floor = 1.5;           // grey levels: the residual sigma is never taken below this
+  double residual_k = 5.0;            // changed pixel: |residual| > residual_k x sigma
+  double full_score_fraction = 0.04;  // changed fraction of the ROI that scores 1
+  double threshold = 0.5;             // change_score above which a cup is present
+  double release_threshold = 0.25;    // change_score below which the holder is empty again
+  int debounce_frames = 3;            // consecutive frames beyond a threshold to change state
+  int reference_frames = 3;           // frames averaged into a reference
+  int rereference_frames = 50;        // empty and stable this long: new reference (0: never)
 
   // Throws std::invalid_argument naming the field.
   void validate() const;

@@ -66,13 +66,32 @@ enum class Step : std::uint8_t {
 
 // Values equal msg::NAV_STATE_*, LINE_STATE_*, SPEECH_STATE_*, VELOCITY_SOURCE_*.
 enum class NavState : std::uint8_t {
-  kNone = 0, kAccepted = 1, kActive = 2, kSucceeded = 3, kAborted = 4, kRejected = 5, kCancelled = 6,
+  kNone = 0,
+  kAccepted = 1,
+  kActive = 2,
+  kSucceeded = 3,
+  kAborted = 4,
+  kRejected = 5,
+  kCancelled = 6,
 };
 enum class LineState : std::uint8_t {
-  kIdle = 0, kApproaching = 1, kSearching = 2, kJoining = 3, kInLine = 4, kAtHead = 5, kLeft = 6,
-  kFailed = 7, kCancelled = 8,
+  kIdle = 0,
+  kApproaching = 1,
+  kSearching = 2,
+  kJoining = 3,
+  kInLine = 4,
+  kAtHead = 5,
+  kLeft = 6,
+  kFailed = 7,
+  kCancelled = 8,
 };
-enum class SpeechState : std::uint8_t { kQueued = 1, kStarted = 2, kFinished = 3, kCancelled = 4, kFailed = 5 };
+enum class SpeechState : std::uint8_t {
+  kQueued = 1,
+  kStarted = 2,
+  kFinished = 3,
+  kCancelled = 4,
+  kFailed = 5
+};
 enum class DriveOwner : std::uint8_t { kNone = 0, kNavigator = 2, kStandInLine = 3 };
 
 const char* to_string(Phase phase);
@@ -244,12 +263,12 @@ class Errand {
   std::optional<CupUpdate> last_cup_;
   std::uint32_t ids_ = 0;
   // The request the current step waits for.
-  std::uint32_t goal_id_ = 0;   // nav goal in flight (0: none)
+  std::uint32_t goal_id_ = 0;  // nav goal in flight (0: none)
   bool goal_answered_ = false;
   int goal_retries_left_ = 0;
   Pose2 goal_target_;
   double goal_first_distance_m_ = -1.0;
-  std::uint32_t task_id_ = 0;   // line task in place (0: none)
+  std::uint32_t task_id_ = 0;  // line task in place (0: none)
   bool task_answered_ = false;
   std::uint32_t max_people_ahead_ = 0;
   std::uint32_t speech_id_ = 0;  // utterance in flight (0: none)
