@@ -190,7 +190,7 @@ HoughFit hough_fit(const std::vector<WPoint>& pts, const HoughModel& m, HoughScr
   std::vector<float> peaks(static_cast<std::size_t>(m.planes), 0.0f);
   int best = -1;
   int best_x = 0, best_z = 0;
-  for (int k = 0; k < m.planes; ++k) {
+  auto eval_plane = [&](int k) {
     std::fill(s.votes.begin(), s.votes.end(), 0.0f);
     const std::size_t j0 = static_cast<std::size_t>(k) * static_cast<std::size_t>(m.n_phi);
     // n(phi) . p = A cos phi + B sin phi = R cos(phi - phi0): the rim point at phi faces the
@@ -225,7 +225,7 @@ HoughFit hough_fit(const std::vector<WPoint>& pts, const HoughModel& m, HoughScr
     }
     detail::blur_plane(s.coarse.data(), s.coarse_blurred.data(), wc, hc, m.coarse_kernel);
     const auto it = std::max_element(s.coarse_blurred.begin(), s.coarse_blurred.end());
-    if (!(*it > 0.0f)) continue;
+    if (!(*it > 0.0f)) return;
     const auto at = static_cast<int>(it - s.coarse_blurred.begin());
     int x = std::min(w - 1, 2 * (at % wc)), z = std::min(h - 1, 2 * (at / wc));
     double v = exact(s.votes, x, z);
@@ -257,6 +257,17 @@ HoughFit hough_fit(const std::vector<WPoint>& pts, const HoughModel& m, HoughScr
       std::swap(s.votes, s.best);
       s.votes.resize(plane_size);
     }
+  };
+  // Orientation coarse to fine as well: every other plane first, then the two beside the best.
+  if (m.planes >= 6 && m.planes % 2 == 0) {
+    for (int k = 0; k < m.planes; k += 2) eval_plane(k);
+    if (best >= 0) {
+      const int b = best;
+      eval_plane((b + 1) % m.planes);
+      eval_plane((b + m.planes - 1) % m.planes);
+    }
+  } else {
+    for (int k = 0; k < m.planes; ++k) eval_plane(k);
   }
   if (best < 0) return fit;
   const float peak = peaks[static_cast<std::size_t>(best)];
@@ -376,6 +387,8 @@ struct PeopleDetector::Impl {
   std::vector<float> map;
   std::vector<int> raw_lo, raw_hi, map_lo, map_hi;  // filled extent (ix) per row, lo > hi: none
   std::vector<int> parent, phase1, size, label, root_cluster;
+  std::vector<int> block_label;            // clustering: the component a block sees, -2 several
+  std::vector<std::uint8_t> block_check;   // clustering: 1 = far links needed in this block
   struct Row {
     int min_ix = std::numeric_limits<int>::max();
     int max_ix = -1;
@@ -722,7 +735,47 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   };
   for_filled([&](int i, int, int) { link(i, near_offsets, false); });
   for_filled([&](int i, int, int) { phase1[static_cast<std::size_t>(i)] = find_root(parent, i); });
-  if (!far_offsets.empty()) for_filled([&](int i, int, int) { link(i, far_offsets, true); });
+  if (!far_offsets.empty()) {
+    // A far link can only join two different components of the first pass. Blocks of rad x rad
+    // cells hold the one component they see (or -2 when they see several): a block whose 3 x 3
+    // block neighbourhood (every cell within rad of its cells) sees no other component needs no
+    // far check.
+    const int nbx = (nx + rad - 1) / rad, nbh = (nh + rad - 1) / rad;
+    block_label.assign(static_cast<std::size_t>(nbx) * static_cast<std::size_t>(nbh), -1);
+    auto block_of = [&](int ix, int ih) {
+      return static_cast<std::size_t>(ih / rad) * static_cast<std::size_t>(nbx) +
+             static_cast<std::size_t>(ix / rad);
+    };
+    for_filled([&](int i, int ix, int ih) {
+      int& b = block_label[block_of(ix, ih)];
+      const int l = phase1[static_cast<std::size_t>(i)];
+      if (b == -1) {
+        b = l;
+      } else if (b != l) {
+        b = -2;
+      }
+    });
+    block_check.assign(block_label.size(), 0);
+    for (int bh = 0; bh < nbh; ++bh) {
+      for (int bx = 0; bx < nbx; ++bx) {
+        const int own = block_label[static_cast<std::size_t>(bh) * nbx + bx];
+        if (own == -1) continue;
+        bool check = own == -2;
+        for (int dh = -1; dh <= 1 && !check; ++dh) {
+          for (int dx = -1; dx <= 1 && !check; ++dx) {
+            const int jh = bh + dh, jx = bx + dx;
+            if (jh < 0 || jx < 0 || jh >= nbh || jx >= nbx) continue;
+            const int other = block_label[static_cast<std::size_t>(jh) * nbx + jx];
+            check = other != -1 && other != own;
+          }
+        }
+        block_check[static_cast<std::size_t>(bh) * nbx + bx] = check ? 1 : 0;
+      }
+    }
+    for_filled([&](int i, int ix, int ih) {
+      if (block_check[block_of(ix, ih)] != 0) link(i, far_offsets, true);
+    });
+  }
   // Sizes, then cluster indices for the big ones.
   for_filled([&](int i, int, int) { size[static_cast<std::size_t>(i)] = 0; });
   for_filled([&](int i, int, int) { ++size[static_cast<std::size_t>(find_root(parent, i))]; });
