@@ -262,19 +262,26 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
   set_state(State::kJoining, why, now_s);
 }
 
-double Behavior::clearance_ahead_m() const {
+double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m) const {
+  // Range sensors see legs (laser, sonar); shoulders and arms reach further out: every echo
+  // except the counter's face stands for a body kBodyMarginM wide around it.
+  constexpr double kBodyMarginM = 0.18;
   const double r = cfg_.robot_radius_m;
   double c = kInf;
+  auto consider = [&](const Vec2& q, double margin) {
+    const double R = r + margin;
+    if (q.x_m <= 0.0 || q.x_m > within_m + R || std::abs(q.y_m) > R) return;  // beyond the goal: no matter
+    c = std::min(c, q.x_m - std::sqrt(std::max(0.0, R * R - q.y_m * q.y_m)));
+  };
   if (ranges_.laser_valid) {
-    for (const Vec2& p : ranges_.laser_R) {
-      if (p.x_m <= 0.0 || std::abs(p.y_m) > r + 0.05) continue;
-      c = std::min(c, p.x_m - std::sqrt(std::max(0.0, r * r - p.y_m * p.y_m)));
-    }
+    for (const Vec2& p : ranges_.laser_R) consider(p, on_counter(X_MR, p, 0.06) ? 0.0 : kBodyMarginM);
   }
   if (ranges_.sonar_valid) {
+    // An echo may come from anywhere in the beam (25 deg): its axis and two rays beside it.
     for (const Vec2& p : ranges_.sonar_R) {
-      if (p.x_m <= 0.0 || std::abs(std::atan2(p.y_m, p.x_m)) > 0.45) continue;
-      c = std::min(c, norm(p) - r);
+      const double range = norm(p), bearing = std::atan2(p.y_m, p.x_m);
+      const double margin = on_counter(X_MR, p, 0.15) ? 0.0 : 0.5 * kBodyMarginM;
+      for (double spread : {-0.1, 0.0, 0.1}) consider(range * unit(bearing + spread), margin);
     }
   }
   return c;
@@ -378,12 +385,16 @@ Command Behavior::drive_to(const Pose2& X_MR, const Pose2& goal, bool final_head
   const double dist = norm(d);
   c.drive = true;
   const double e = wrap_angle(heading(position(X_MR), position(goal)) - X_MR.theta_rad);
+  blocked_ = false;
   if (dist > cfg_.position_tolerance_m && !(dist < 0.12 && std::abs(e) > 1.2)) {
     if (std::abs(e) > 0.3) {
       c.v_mps = 0.0;
     } else {
       c.v_mps = std::min({cfg_.max_speed_mps, 0.6 * dist + 0.02, std::sqrt(2.0 * cfg_.accel_mps2 * dist)});
-      if (clearance_ahead_m() < cfg_.stop_clearance_m) c.v_mps = 0.0;
+      if (clearance_ahead_m(X_MR, dist) < cfg_.stop_clearance_m) {
+        c.v_mps = 0.0;
+        blocked_ = true;
+      }
     }
     c.omega_radps = clamp_abs(2.0 * e, cfg_.max_omega_radps);
     return c;
@@ -461,7 +472,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
     moving_up_ = true;
     backing_ = false;
     c.v_mps = std::min(cfg_.max_speed_mps, 0.8 * (c_m - target) + 0.02);
-    if (std::abs(bearing) > 0.4 || clearance_ahead_m() < cfg_.stop_clearance_m) c.v_mps = 0.0;
+    if (std::abs(bearing) > 0.4 || clearance_ahead_m(X_MR, c_m) < cfg_.stop_clearance_m) c.v_mps = 0.0;
   } else if (c_m < sp.closest_m - cfg_.back_off_margin_m || (backing_ && c_m < target - 0.05)) {
     backing_ = true;
     moving_up_ = false;
@@ -618,10 +629,31 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
   }
   Command d = drive_to(X_MR, target, detour ? false : goal_final_heading_, c);
   if (d.drive) {
-    if (d.v_mps == 0.0 && d.omega_radps == 0.0 && clearance_ahead_m() < cfg_.stop_clearance_m) {
+    if (blocked_) {
       if (!blocked_since_s_) blocked_since_s_ = now_s;
     } else {
       blocked_since_s_.reset();
+    }
+    if (blocked_since_s_ && now_s - *blocked_since_s_ > 2.0 && !detour &&
+        (state_ == State::kApproaching || state_ == State::kSearching)) {
+      // Someone stands in the way: step round them, on the side with more room.
+      blocked_since_s_.reset();
+      // Away from the line (never toward the people in it), unless that side is blocked.
+      double left = kInf, right = kInf;
+      for (const Vec2& p : ranges_.sonar_R) {
+        if (p.y_m > 0.0 && p.x_m > -0.3) left = std::min(left, norm(p));
+        if (p.y_m < 0.0 && p.x_m > -0.3) right = std::min(right, norm(p));
+      }
+      const Vec2 wl = to_world(X_MR, {0.3, 0.8}), wr = to_world(X_MR, {0.3, -0.8});
+      const Vec2 axis = unit(pos_.theta_rad);
+      const double off_l = std::abs(cross(axis, wl - position(pos_)));
+      const double off_r = std::abs(cross(axis, wr - position(pos_)));
+      bool go_left = off_l >= off_r;
+      if (go_left && left < 1.0 && right > left) go_left = false;
+      if (!go_left && right < 1.0 && left > right) go_left = true;
+      const Vec2 w = go_left ? wl : wr;
+      waypoints_.insert(waypoints_.begin(), Pose2{w.x_m, w.y_m, 0.0});
+      return d;
     }
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 3.0 && state_ == State::kJoining) {
       blocked_since_s_.reset();

@@ -166,7 +166,7 @@ class Behavior {
   bool in_view(const Vec2& p_M, const Pose2& X_MR, double pan_rad) const;
   bool spot_taken(const Pose2& spot) const;
   Command drive_to(const Pose2& X_MR, const Pose2& goal, bool final_heading, Command c) const;
-  double clearance_ahead_m() const;
+  double clearance_ahead_m(const Pose2& X_MR, double within_m) const;
   double clearance_behind_m() const;
   std::optional<Vec2> front_person_R(const Pose2& X_MR) const;
   bool counter_ahead(const Pose2& X_MR, double* distance_m);
@@ -206,6 +206,7 @@ class Behavior {
   std::optional<std::string> pending_say_;
   std::optional<double> blocked_since_s_;
   std::optional<std::pair<Vec2, Vec2>> counter_M_;  // a point of the counter's face and its normal
+  mutable bool blocked_ = false;  // the last drive_to stopped for an obstacle
   bool moving_up_ = false;
   bool backing_ = false;
 };
