@@ -33,6 +33,7 @@ add_executable(lineup_line_sim_tests stand_in_line_sim_test.cpp)
 target_link_libraries(lineup_line_sim_tests PRIVATE lineup_catch_main lineup::core lineup::line_model)
 target_include_directories(lineup_line_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 lineup_set_warnings(lineup_line_sim_tests)
+target_compile_definitions(lineup_line_sim_tests PRIVATE LINEUP_TEST_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 add_dependencies(lineup_line_sim_tests lineup_component_simulator lineup_component_base_driver
                  lineup_component_head_driver lineup_component_stand_in_line fixture_fake_people_detector
                  fixture_dead_reckoning)

@@ -5,7 +5,9 @@
 // dead_reckoning (nav/pose = known start pose + wheel odometry; the localiser replaces it).
 // line/cmd_vel is remapped to base/cmd_vel (no drive_mux here). The observer sends START and
 // judges against sim/ground_truth: the robot ends behind the last person who was in line when it
-// joined, at a spacing inside that person's closest..farthest band.
+// joined, at a spacing inside that person's closest..farthest band. The scenarios
+// (test/line/scenarios) are line_of_3 and late_joiner with the robot starting 4 m from the
+// observation point, as the navigator would leave it, so that each run takes < 30 s.
 #include <catch2/catch.hpp>
 #include <lineup/core/context.hpp>
 #include <lineup/core/header.hpp>
@@ -43,11 +45,12 @@ lineup::HostConfig sim_host(const std::string& scenario, bool paper_mode) {
       "host: {name: line_sim_test, domain: " + d + ", clock: sim}\n"
       "components:\n"
       "  - {name: simulator, library: simulator,\n"
-      "     parameters: {scenario: scenarios/" + scenario + ".yaml, real_time_factor: 5.0, camera_rate_hz: 0}}\n"
+      "     parameters: {scenario: '" LINEUP_TEST_SCENARIO_DIR "/" + scenario + ".yaml', real_time_factor: 5.0,\n"
+      "                  camera_rate_hz: 0}}\n"
       "  - {name: base, library: base_driver, parameters: {backend: sim}}\n"
       "  - {name: head, library: head_driver, parameters: {backend: sim}}\n"
       "  - {name: detector, library: fake_people_detector, parameters: {seed: 5}}\n"
-      "  - {name: pose, library: dead_reckoning, parameters: {start_x_m: 16.6, start_y_m: 10.0, start_theta_deg: 0}}\n"
+      "  - {name: pose, library: dead_reckoning, parameters: {start_x_m: 21.5, start_y_m: 12.0, start_theta_deg: 0}}\n"
       "  - {name: line, library: stand_in_line, parameters: {paper_mode: " + std::string(paper_mode ? "true" : "false") +
           "},\n"
       "     remap: {line/cmd_vel: base/cmd_vel}}\n",
@@ -182,9 +185,9 @@ void stand_in_line_on(const std::string& scenario) {
 }  // namespace
 
 TEST_CASE("stand_in_line on line_of_3: ends behind the last person, inside the spacing band", "[sim][line_of_3]") {
-  stand_in_line_on("line_of_3");
+  stand_in_line_on("line_of_3_near");
 }
 
 TEST_CASE("stand_in_line on late_joiner: behind the late joiner, never in their place", "[sim][late_joiner]") {
-  stand_in_line_on("late_joiner");
+  stand_in_line_on("late_joiner_near");
 }
