@@ -97,6 +97,15 @@ BehaviorConfig mode(bool paper) {
   return c;
 }
 
+// At the observation point (1.5 m south of the point of service, facing the line), beside n
+// people standing 0.8 m apart, task started.
+Rig beside_line(BehaviorConfig cfg, int n) {
+  Rig rig(cfg, {0.0, -1.5, kPi / 2});
+  rig.people = straight_line(n, 0.8);
+  rig.b.start(kPos, 0.0);
+  return rig;
+}
+
 // Range points of people's legs (two circles each) for the laser stripe, by ray casting.
 RangePoints legs_in_front(const Pose2& robot, const std::vector<TruePerson>& people) {
   RangePoints r;
@@ -209,9 +218,7 @@ TEST_CASE("behaviour: a curved line: follows the local direction of the last two
 
 TEST_CASE("behaviour: a late joiner takes the spot: re-plans behind them (not in paper mode)",
           "[behavior][late_joiner]") {
-  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
-  rig.people = straight_line(2, 0.8);
-  rig.b.start(kPos, 0.0);
+  Rig rig = beside_line(mode(false), 2);
   REQUIRE(rig.run_until_state(State::kJoining, 60.0));
   // While the robot looks at or enters the spot, someone steps in behind the second person.
   rig.people.push_back({{-1.65, 0.0, 0.0}, 3});
@@ -222,9 +229,7 @@ TEST_CASE("behaviour: a late joiner takes the spot: re-plans behind them (not in
 }
 
 TEST_CASE("behaviour: paper mode does not look again before entering", "[behavior][late_joiner]") {
-  Rig rig(mode(true), {0.0, -1.5, kPi / 2});
-  rig.people = straight_line(2, 0.8);
-  rig.b.start(kPos, 0.0);
+  Rig rig = beside_line(mode(true), 2);
   REQUIRE(rig.run_until_state(State::kJoining, 60.0));
   rig.people.push_back({{-1.65, 0.0, 0.0}, 3});
   REQUIRE(rig.run_until([&] { return rig.b.state() == State::kInLine; }, 120.0));
@@ -244,9 +249,7 @@ TEST_CASE("behaviour: does not queue behind a bystander who turned away off the 
 
 TEST_CASE("behaviour in line: moves up when the gap opens, backs off when crowded, holds otherwise",
           "[behavior][in_line]") {
-  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
-  rig.people = straight_line(1, 0.8);
-  rig.b.start(kPos, 0.0);
+  Rig rig = beside_line(mode(false), 1);
   REQUIRE(rig.run_until_state(State::kJoining, 60.0));
   rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
   REQUIRE(rig.run_until_state(State::kInLine, 120.0));
@@ -273,9 +276,7 @@ TEST_CASE("behaviour in line: moves up when the gap opens, backs off when crowde
 }
 
 TEST_CASE("behaviour in line: the counter's smooth laser profile ends the line (AT_HEAD)", "[behavior][counter]") {
-  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
-  rig.people = straight_line(1, 0.8);
-  rig.b.start(kPos, 0.0);
+  Rig rig = beside_line(mode(false), 1);
   rig.ranges = [](const Rig& r) {
     if (!r.people.empty()) return legs_in_front(r.robot, r.people);
     // A flat counter face at x = 0.5 (the point of service is 0.5 m from it).
@@ -320,9 +321,7 @@ TEST_CASE("behaviour in line: asks the one in front who stays still while the li
     BehaviorConfig cfg = mode(paper);
     cfg.stall_s = 5.0;
     cfg.answer_wait_s = 4.0;
-    Rig rig(cfg, {0.0, -1.5, kPi / 2});
-    rig.people = straight_line(3, 0.8);
-    rig.b.start(kPos, 0.0);
+    Rig rig = beside_line(cfg, 3);
     rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
     REQUIRE(rig.run_until_state(State::kInLine, 200.0));
     const double x0 = rig.robot.x_m;
