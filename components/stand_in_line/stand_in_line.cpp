@@ -23,6 +23,7 @@
 // ("personal_space.yaml", relative to config/), max_speed_mps (0.20), max_omega_radps (0.6),
 // observe_offset_m (1.5), observe_side (0 = the robot's side), look_frames (3), join_fraction
 // (0.5), stall_s (12), answer_wait_s (8), control_rate_hz (10), pose_timeout_s (5).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -214,6 +215,7 @@ class StandInLine final : public lineup::Component {
           return;
         }
         task_id_ = t.task_id();
+        task_start_s_ = now;
         failed_detail_.clear();
         behavior_->start(pose_of(t.point_of_service()), now);
         ctx_->log().info("task {}: stand in line at ({:.2f}, {:.2f}), line direction {:.0f} deg{}", task_id_,
@@ -261,7 +263,7 @@ class StandInLine final : public lineup::Component {
     const line::State s = behavior_->state();
     const bool running = s != line::State::kIdle && s != line::State::kLeft && s != line::State::kFailed &&
                          s != line::State::kCancelled && s != line::State::kAtHead;
-    if (running && (!X || now - last_pose_s_ > pose_timeout_s_)) {
+    if (running && now - std::max(last_pose_s_, task_start_s_) > pose_timeout_s_) {
       behavior_->cancel(now);
       send_velocity(0.0, 0.0);
       failed_detail_ = "no nav/pose for " + std::to_string(pose_timeout_s_) + " s";
@@ -368,6 +370,7 @@ class StandInLine final : public lineup::Component {
   std::uint32_t task_id_ = 0;
   std::optional<line::Pose2> nav_pose_, odom_, odom_at_nav_;
   double last_pose_s_ = 0.0;
+  double task_start_s_ = 0.0;
   line::PoseHistory history_{5.0};
   line::RangePoints ranges_;
   double head_pan_rad_ = 0.0;

@@ -28,7 +28,8 @@ foreach(plugin fake_people_detector dead_reckoning)
   lineup_set_warnings(fixture_${plugin})
 endforeach()
 
-# stand_in_line in the simulator over DDS: line_of_3 (domain 180) and late_joiner (domain 181).
+# stand_in_line in the simulator over DDS: line_of_3 (domain 180) and late_joiner (domain 181);
+# its configuration errors (domain 182).
 add_executable(lineup_line_sim_tests stand_in_line_sim_test.cpp)
 target_link_libraries(lineup_line_sim_tests PRIVATE lineup_catch_main lineup::core lineup::line_model)
 target_include_directories(lineup_line_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -37,7 +38,7 @@ target_compile_definitions(lineup_line_sim_tests PRIVATE LINEUP_TEST_SCENARIO_DI
 add_dependencies(lineup_line_sim_tests lineup_component_simulator lineup_component_base_driver
                  lineup_component_head_driver lineup_component_stand_in_line fixture_fake_people_detector
                  fixture_dead_reckoning)
-foreach(case line_of_3:180 late_joiner:181)
+foreach(case line_of_3:180 late_joiner:181 config:182)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 scenario)
   list(GET parts 1 dom)

@@ -191,3 +191,27 @@ TEST_CASE("stand_in_line on line_of_3: ends behind the last person, inside the s
 TEST_CASE("stand_in_line on late_joiner: behind the late joiner, never in their place", "[sim][late_joiner]") {
   stand_in_line_on("late_joiner_near");
 }
+
+TEST_CASE("stand_in_line refuses a bad personal-space file or setting, naming the key", "[config]") {
+  auto host_with = [](const std::string& params) {
+    return lineup::parse_host_config("host: {name: line_config_test, domain: " + std::to_string(domain()) +
+                                         "}\ncomponents:\n  - {name: line, library: stand_in_line, parameters: {" +
+                                         params + "}}\n",
+                                     "<test>");
+  };
+  {
+    lineup::Host host(host_with("personal_space_file: /no/such/personal_space.yaml"));
+    CHECK_THROWS_WITH(host.start(), Catch::Contains("component 'line'") && Catch::Contains("personal_space_file") &&
+                                        Catch::Contains("/no/such/personal_space.yaml: cannot open file"));
+  }
+  {
+    lineup::Host host(host_with("join_fraction: 1.5"));
+    CHECK_THROWS_WITH(host.start(), Catch::Contains("component 'line'") && Catch::Contains("join_fraction"));
+  }
+  {
+    lineup::Host host(host_with("paper_mode: true, observe_side: -1"));
+    host.start();
+    for (const auto& s : host.status()) CHECK(s.state == lineup::ComponentState::kActive);
+    host.stop();
+  }
+}
