@@ -6,3 +6,11 @@ target_include_directories(lineup_localization_tests PRIVATE ${CMAKE_CURRENT_SOU
 lineup_set_warnings(lineup_localization_tests)
 add_test(NAME lineup_localization_tests COMMAND lineup_localization_tests)
 set_tests_properties(lineup_localization_tests PROPERTIES TIMEOUT 60)
+
+lineup_catch_test(lineup_localizer_sim_tests 160 localizer_sim_test.cpp)
+target_include_directories(lineup_localizer_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(lineup_localizer_sim_tests PRIVATE lineup::map)
+target_compile_definitions(lineup_localizer_sim_tests PRIVATE LINEUP_TEST_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+add_dependencies(lineup_localizer_sim_tests lineup_component_simulator lineup_component_base_driver
+                                            lineup_component_localizer)
+set_tests_properties(lineup_localizer_sim_tests PROPERTIES TIMEOUT 60)

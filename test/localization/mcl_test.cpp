@@ -237,6 +237,7 @@ TEST_CASE("a kidnapping is detected: the estimate is no longer localized, with a
   CHECK(lost);
   CHECK_FALSE(reason.empty());
   CHECK(drive.mcl.estimate().fit < fit_before);
+  INFO("reason: " << reason << ", fit " << drive.mcl.estimate().fit << " before " << fit_before);
   CHECK(drive.mcl.estimate().confidence < 0.5);
 }
 

@@ -97,3 +97,10 @@ inline constexpr Topic<msg::StereoFrame> kSimCameraStereo{"sim/camera/stereo", Q
 inline constexpr Topic<msg::GroundTruth> kSimGroundTruth{"sim/ground_truth", QosPreset::kSensor};
 
 }  // namespace lineup::topics
+
+namespace lineup::topics {
+// Localisation (components/localizer): the map -> odometry correction of the last filter update
+// (pose = X_MO, frame "map"; covariance, confidence and localized as in nav/pose), so that a
+// consumer can turn base/odom into map poses itself: X_MB = X_MO * X_OB.
+inline constexpr Topic<msg::PoseEstimate> kNavMapOdom{"nav/map_odom", QosPreset::kState};
+}  // namespace lineup::topics

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "lineup/geom/geometry.hpp"
 
@@ -43,6 +44,8 @@ std::string fmt(double v, int precision = 2) {
 
 void validate(const MclParams& p) {
   require(p.particles >= 10 && p.particles <= 100000, "particles", "in [10, 100000]");
+  require(p.particles_localized >= 10 && p.particles_localized <= p.particles, "particles_localized",
+          "in [10, particles]");
   require(p.rot_per_rad >= 0.0 && p.rot_per_m >= 0.0 && p.trans_per_m >= 0.0 && p.trans_per_rad >= 0.0,
           "motion noise", ">= 0");
   require(p.update_min_distance_m >= 0.0 && p.update_min_angle_rad >= 0.0, "update thresholds", ">= 0");
@@ -142,6 +145,7 @@ void Mcl::initialize(const Pose2& X_MB, double spread_m, double spread_rad, cons
   }
   odom_at_update_ = X_OB;
   initialized_ = true;
+  updated_ = false;
   w_slow_ = w_fast_ = 0.0;
   refresh_estimate();
 }
@@ -152,13 +156,14 @@ void Mcl::initialize_global(const Pose2& X_OB) {
   for (int k = 0; k < params_.particles; ++k) particles_.push_back({random_free_pose(), w});
   odom_at_update_ = X_OB;
   initialized_ = true;
+  updated_ = false;
   w_slow_ = w_fast_ = 0.0;
   refresh_estimate();
 }
 
 bool Mcl::update_due(const Pose2& X_OB) const {
   if (!initialized_) return false;
-  if (updates_ == 0) return true;  // the first scans after (re)initialisation always count
+  if (!updated_) return true;  // the first scans after (re)initialisation always count
   const double d = std::hypot(X_OB.x_m - odom_at_update_.x_m, X_OB.y_m - odom_at_update_.y_m);
   const double a = std::abs(geom::wrap_angle(X_OB.theta_rad - odom_at_update_.theta_rad));
   return d >= params_.update_min_distance_m || a >= params_.update_min_angle_rad;
@@ -258,18 +263,12 @@ UpdateStats Mcl::update(const Pose2& X_OB, const RangeScan* sonar, const RangeSc
     auto& p = particles_[i];
     double raw = 0.0, tempered = 0.0;
     int beams = 0;
-    if (sonar) {
+    for (const auto& [scan, model] : {std::pair{sonar, &params_.sonar}, std::pair{laser, &params_.laser}}) {
+      if (!scan) continue;
       int b = 0;
-      const double ll = log_likelihood(p.X_MB, *sonar, params_.sonar, &b);
+      const double ll = log_likelihood(p.X_MB, *scan, *model, &b);
       raw += ll;
-      tempered += params_.sonar.weight * ll;
-      beams += b;
-    }
-    if (laser) {
-      int b = 0;
-      const double ll = log_likelihood(p.X_MB, *laser, params_.laser, &b);
-      raw += ll;
-      tempered += params_.laser.weight * ll;
+      tempered += model->weight * ll;
       beams += b;
     }
     if (field_.signed_distance_m({p.X_MB.x_m, p.X_MB.y_m}) < params_.clearance_m) tempered += kImpossibleLog;
@@ -298,12 +297,13 @@ UpdateStats Mcl::update(const Pose2& X_OB, const RangeScan* sonar, const RangeSc
   }
 
   if (effective_sample_size(particles_) < params_.resample_ess_fraction * static_cast<double>(n)) {
-    std::uniform_real_distribution<double> u(0.0, 1.0 / params_.particles);
-    particles_ = low_variance_resample(particles_, params_.particles, u(rng_));
+    const int count = estimate_.localized ? params_.particles_localized : params_.particles;
+    std::uniform_real_distribution<double> u(0.0, 1.0 / count);
+    particles_ = low_variance_resample(particles_, count, u(rng_));
     stats.resampled = true;
     const double frac =
         w_slow_ > 0.0 ? std::clamp(1.0 - w_fast_ / w_slow_, 0.0, params_.max_injection_fraction) : 0.0;
-    const int inject = static_cast<int>(std::floor(frac * params_.particles));
+    const int inject = static_cast<int>(std::floor(frac * count));
     if (inject > 0) {
       std::uniform_int_distribution<std::size_t> pick(0, particles_.size() - 1);
       for (int k = 0; k < inject; ++k) particles_[pick(rng_)].X_MB = random_free_pose();
@@ -311,6 +311,7 @@ UpdateStats Mcl::update(const Pose2& X_OB, const RangeScan* sonar, const RangeSc
     stats.injected = inject;
   }
   ++updates_;
+  updated_ = true;
   refresh_estimate();
   return stats;
 }
@@ -320,14 +321,16 @@ void Mcl::refresh_estimate() {
   e.fit = w_fast_;
   const double sxy = std::sqrt(std::max(0.0, 0.5 * (e.covariance[0] + e.covariance[4])));
   const double sth = std::sqrt(std::max(0.0, e.covariance[8]));
-  const double fit_term = params_.localized_min_fit > 0.0 ? std::min(1.0, e.fit / params_.localized_min_fit) : 1.0;
+  // 0 at the localized threshold of the fit, 1 for a perfect fit.
+  const double fit_term =
+      std::clamp((e.fit - params_.localized_min_fit) / std::max(1e-6, 1.0 - params_.localized_min_fit), 0.0, 1.0);
   const double rx = sxy / params_.localized_max_std_m;
   const double rt = sth / params_.localized_max_std_rad;
   e.confidence = fit_term / (1.0 + rx * rx + rt * rt);
   const double sxy_max = std::sqrt(std::max(e.covariance[0], e.covariance[4]));
   if (!initialized_) {
     e.reason = "no initial pose";
-  } else if (updates_ == 0) {
+  } else if (!updated_) {
     e.reason = "no range readings yet";
   } else if (e.fit < params_.localized_min_fit) {
     e.reason = "range readings do not fit the map (fit " + fmt(e.fit) + " < " + fmt(params_.localized_min_fit) +

@@ -80,7 +80,8 @@ struct BeamModel {
 };
 
 struct MclParams {
-  int particles = 600;
+  int particles = 600;            // while not localized (and at initialisation)
+  int particles_localized = 200;  // resampled to this many while localized
   // Motion noise (see above): rad/rad, rad/m, m/m, m/rad.
   double rot_per_rad = 0.10;
   double rot_per_m = 0.05;
@@ -170,6 +171,7 @@ class Mcl {
   std::vector<Particle> particles_;
   Pose2 odom_at_update_;
   bool initialized_ = false;
+  bool updated_ = false;  // since the last initialisation
   double w_slow_ = 0.0;
   double w_fast_ = 0.0;
   Estimate estimate_;
