@@ -6,7 +6,8 @@
 //   * localisation error against ground truth, sampled at 10 Hz from the pose the component
 //     would publish (last correction composed with the newest odometry): RMS and max of the
 //     position and heading error, after the convergence time;
-//   * the convergence time: from the start until the error stays below 0.15 m and 5 degrees;
+//   * the convergence time: from the start until the error is below 0.15 m and 5 degrees and
+//     stays so for 2 s; "outside" counts the later samples beyond those bounds (blips);
 //   * wall time per filter update (mean, p95, max) on this machine.
 //
 //   lineup_bench_localization [--runs N] [--seed S] [--particles P] [--particles-localized P]
@@ -64,6 +65,7 @@ struct RunResult {
   double converge_s = -1.0;  // < 0: never within bounds to the end
   double rms_m = 0, max_m = 0, rms_deg = 0, max_deg = 0;
   double final_m = 0, final_deg = 0;
+  int outside = 0;  // samples after convergence outside (0.15 m, 5 deg)
   bool localized_at_end = false;
   bool route_done = false;
   std::vector<double> update_ms;
@@ -131,12 +133,16 @@ RunResult run_once(const sim::Scenario& base, std::uint64_t seed, int particles,
                        std::abs(geom::wrap_angle(est.theta_rad - truth.theta_rad)), mcl.estimate().localized});
     if (out.route_done && samples.size() > 1) break;
   }
-  // Convergence: the last sample outside (0.15 m, 5 deg), plus one sample.
-  std::size_t first_ok = 0;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (samples[i].pos_m >= 0.15 || samples[i].head_rad >= 5.0 * kDeg) first_ok = i + 1;
+  // Convergence: the first sample from which the error stays below (0.15 m, 5 deg) for 2 s.
+  auto ok = [](const Sample& x) { return x.pos_m < 0.15 && x.head_rad < 5.0 * kDeg; };
+  std::size_t first_ok = samples.size();
+  for (std::size_t i = 0; i < samples.size() && first_ok == samples.size(); ++i) {
+    std::size_t j = i;
+    while (j < samples.size() && ok(samples[j]) && samples[j].t_s < samples[i].t_s + 2.0) ++j;
+    if (j < samples.size() && samples[j].t_s >= samples[i].t_s + 2.0) first_ok = i;
   }
   if (first_ok < samples.size()) out.converge_s = samples[first_ok].t_s;
+  for (std::size_t i = first_ok; i < samples.size(); ++i) out.outside += ok(samples[i]) ? 0 : 1;
   double s2 = 0, h2 = 0;
   std::size_t n = 0;
   const std::size_t from = std::min(first_ok, samples.size());
@@ -195,17 +201,17 @@ int main(int argc, char** argv) {
   const sim::Scenario base = sim::load_scenario(scenario);
   std::printf("scenario %s, %d particles (%d while localized), start off by %.2f m and %.1f deg, route lab -> corridor -> foyer\n",
               scenario.c_str(), particles, std::min(particles, particles_localized), offset_m, offset_deg);
-  std::printf("%6s %10s %8s %8s %9s %9s %8s %9s %10s %6s\n", "seed", "converge_s", "rms_m", "max_m", "rms_deg",
-              "max_deg", "final_m", "final_deg", "localized", "route");
+  std::printf("%6s %10s %8s %8s %9s %9s %8s %9s %8s %10s %6s\n", "seed", "converge_s", "rms_m", "max_m", "rms_deg",
+              "max_deg", "final_m", "final_deg", "outside", "localized", "route");
   std::vector<double> all_ms, all_cpu_ms, conv;
   double s2 = 0, h2 = 0, worst_m = 0, worst_deg = 0;
   int never = 0, not_localized = 0;
   for (int r = 0; r < runs; ++r) {
     const auto res = run_once(base, seed + static_cast<std::uint64_t>(r), particles, particles_localized, offset_m,
                               offset_deg, max_sim_s);
-    std::printf("%6llu %10.1f %8.3f %8.3f %9.2f %9.2f %8.3f %9.2f %10s %6s\n",
+    std::printf("%6llu %10.1f %8.3f %8.3f %9.2f %9.2f %8.3f %9.2f %8d %10s %6s\n",
                 static_cast<unsigned long long>(seed + r), res.converge_s, res.rms_m, res.max_m, res.rms_deg,
-                res.max_deg, res.final_m, res.final_deg, res.localized_at_end ? "yes" : "no",
+                res.max_deg, res.final_m, res.final_deg, res.outside, res.localized_at_end ? "yes" : "no",
                 res.route_done ? "done" : "part");
     all_ms.insert(all_ms.end(), res.update_ms.begin(), res.update_ms.end());
     all_cpu_ms.insert(all_cpu_ms.end(), res.update_cpu_ms.begin(), res.update_cpu_ms.end());
