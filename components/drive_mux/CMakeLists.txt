@@ -1,0 +1,2 @@
+lineup_add_component(drive_mux SOURCES drive_mux.cpp)
+target_include_directories(lineup_component_drive_mux PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
