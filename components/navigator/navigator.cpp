@@ -176,6 +176,10 @@ class NavigatorComponent final : public lineup::Component {
     if (g.action() != msg::NAV_ACTION_GO) return reject("unknown action " + std::to_string(g.action()));
     if (g.goal_id() == 0) return reject("goal_id must be non-zero");
     if (!frame.empty() && frame != "map") return reject("goal frame '" + frame + "' is not 'map'");
+    if (nav_->active() && g.goal_id() == nav_->status().goal_id) {  // a resend of the running goal
+      publish_status();
+      return;
+    }
     const auto X = pose();
     if (!X) return reject("no pose yet (nav/pose and base/odom)");
     nav::Goal goal;

@@ -1,0 +1,163 @@
+// Navigation in the simulator, one in-process host on the simulated clock: simulator +
+// base_driver (sim) + drive_mux + navigator + the test-side odometry pose stand-in (dead
+// reckoning, not ground truth). The test observer selects the navigator as the base's owner,
+// sends goals from the lab through the corridor into the foyer, and checks against
+// sim/ground_truth and base/bumpers that every run of the seeded batch arrives without a bump.
+#include <catch2/catch.hpp>
+#include <lineup/core/header.hpp>
+#include <lineup/core/host.hpp>
+#include <lineup/map/occupancy_map.hpp>
+#include <lineup/topics.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "support/eventually.hpp"
+#include "support/observer.hpp"
+
+using lineup::test::eventually;
+using namespace std::chrono_literals;
+namespace msg = lineup::msg;
+namespace topics = lineup::topics;
+
+namespace {
+
+constexpr int kDomain = 171;
+
+lineup::HostConfig nav_host(const std::string& scenario, double rtf) {
+  const auto places = lineup::map::load_places(LINEUP_TEST_MAP_DIR "/xavier_floor.places.yaml");
+  const auto home = places.pose("lab_home");
+  const std::string yaml =
+      "host: {name: nav_sim_test, domain: " + std::to_string(kDomain) + ", clock: sim}\n"
+      "components:\n"
+      "  - {name: simulator, library: simulator,\n"
+      "     parameters: {scenario: '" + scenario + "', real_time_factor: " + std::to_string(rtf) +
+      ", camera_rate_hz: 0}}\n"
+      "  - {name: base, library: base_driver, parameters: {backend: sim}}\n"
+      "  - {name: mux, library: drive_mux}\n"
+      "  - {name: pose, library: test_odom_pose_standin, parameters: {start_x_m: " + std::to_string(home.x_m) +
+      ", start_y_m: " + std::to_string(home.y_m) + ", start_theta_deg: " + std::to_string(home.theta_rad * 180 / M_PI) +
+      "}}\n"
+      "  - {name: navigator, library: navigator}\n";
+  return lineup::parse_host_config(yaml, "<nav_sim_test>");
+}
+
+struct Watch {
+  std::mutex m;
+  msg::NavStatus status;
+  bool have_status = false;
+  lineup::geom::Pose2 truth;
+  bool have_truth = false;
+  int bumps = 0;
+  bool have_pose = false;
+  double truth_t_s = 0.0;
+};
+
+struct Leg {
+  const char* name;
+  double x_m, y_m, theta_deg;
+};
+
+// Runs one scenario through the legs; returns a failure description or "".
+std::string run_batch_member(const std::string& scenario, double rtf, std::vector<double>* times_s) {
+  lineup::test::Observer obs(kDomain);
+  Watch w;
+  auto status_sub = obs.context.subscribe(topics::kNavStatus, [&](const msg::NavStatus& s) {
+    std::lock_guard<std::mutex> lock(w.m);
+    w.status = s;
+    w.have_status = true;
+  });
+  auto truth_sub = obs.context.subscribe(topics::kSimGroundTruth, [&](const msg::GroundTruth& g) {
+    std::lock_guard<std::mutex> lock(w.m);
+    w.truth = {g.robot_pose().x_m(), g.robot_pose().y_m(), g.robot_pose().theta_rad()};
+    w.truth_t_s = static_cast<double>(g.header().stamp_ns()) * 1e-9;
+    w.have_truth = true;
+  });
+  auto bump_sub = obs.context.subscribe(topics::kBaseBumpers, [&](const msg::BumpPanels& b) {
+    std::lock_guard<std::mutex> lock(w.m);
+    for (int i = 0; i < b.count(); ++i) w.bumps += b.pressed()[i] ? 1 : 0;
+  });
+  auto pose_sub = obs.context.subscribe(topics::kNavPose, [&](const msg::PoseEstimate&) {
+    std::lock_guard<std::mutex> lock(w.m);
+    w.have_pose = true;
+  });
+  auto select = obs.context.publisher(topics::kDriveSelect);
+  auto goal_pub = obs.context.publisher(topics::kNavGoal);
+
+  lineup::Host host(nav_host(scenario, rtf));
+  host.start();
+  for (const auto& s : host.status()) {
+    if (s.state != lineup::ComponentState::kActive) return "component " + s.name + " not active";
+  }
+  msg::DriveSelect sel;
+  sel.owner(msg::VELOCITY_SOURCE_NAVIGATOR);
+  select.publish(sel);
+  if (!eventually([&] {
+        std::lock_guard<std::mutex> lock(w.m);
+        return w.have_truth && w.have_pose;
+      }, 20s)) {
+    return "no ground truth or no pose";
+  }
+
+  const Leg legs[] = {{"corridor", 12.5, 10.0, 0.0}, {"foyer", 20.0, 12.0, 45.0}, {"back to the corridor", 13.0, 9.8, 180.0}};
+  std::uint32_t id = 0;
+  for (const Leg& leg : legs) {
+    ++id;
+    double start_t = 0.0;
+    {
+      std::lock_guard<std::mutex> lock(w.m);
+      start_t = w.truth_t_s;
+    }
+    msg::NavGoal g;
+    lineup::set_frame_id(g.header(), "map");
+    g.target().x_m(leg.x_m);
+    g.target().y_m(leg.y_m);
+    g.target().theta_rad(leg.theta_deg * M_PI / 180.0);
+    g.goal_id(id);
+    g.action(msg::NAV_ACTION_GO);
+    // The goal topic is reliable, but the navigator's reader may still be matching: resend until
+    // the navigator answers for this goal.
+    const bool answered = eventually([&] {
+      {
+        std::lock_guard<std::mutex> lock(w.m);
+        if (w.have_status && w.status.goal_id() == id) return true;
+      }
+      goal_pub.publish(g);
+      std::this_thread::sleep_for(50ms);
+      return false;
+    }, 10s);
+    if (!answered) return std::string("no status for goal to the ") + leg.name;
+    const bool done = eventually([&] {
+      std::lock_guard<std::mutex> lock(w.m);
+      return w.status.goal_id() == id && w.status.state() >= msg::NAV_STATE_SUCCEEDED;
+    }, 60s);
+    std::lock_guard<std::mutex> lock(w.m);
+    if (!done) return std::string("goal to the ") + leg.name + " not finished in time";
+    if (w.status.state() != msg::NAV_STATE_SUCCEEDED) {
+      return std::string("goal to the ") + leg.name + " ended in state " + std::to_string(w.status.state()) + ": " +
+             w.status.reason().to_string();
+    }
+    if (w.bumps > 0) return std::string("bumped on the way to the ") + leg.name;
+    // Ground truth: dead reckoning drifts a little; the robot is where it was sent within 0.4 m.
+    const double err = std::hypot(w.truth.x_m - leg.x_m, w.truth.y_m - leg.y_m);
+    if (err > 0.4) return std::string("at the ") + leg.name + " the robot is " + std::to_string(err) + " m off";
+    if (times_s) times_s->push_back(w.truth_t_s - start_t);
+  }
+  host.stop();
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("navigation in the simulator: lab -> corridor -> foyer -> corridor, every seed, no bump") {
+  for (const char* s : {"nav_seed1.yaml", "nav_seed2.yaml", "nav_person_in_corridor.yaml"}) {
+    std::vector<double> times;
+    const std::string failure = run_batch_member(std::string(LINEUP_TEST_SCENARIO_DIR "/") + s, 10.0, &times);
+    INFO("scenario " << s);
+    CHECK(failure == "");
+    for (double t : times) CHECK(t > 0.0);
+  }
+}
