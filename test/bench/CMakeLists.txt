@@ -13,3 +13,4 @@ set_tests_properties(bench_transport_smoke PROPERTIES TIMEOUT 90)
 
 add_subdirectory(sim_render)
 add_subdirectory(sim)
+add_subdirectory(navigation)
