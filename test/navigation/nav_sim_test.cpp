@@ -161,3 +161,75 @@ TEST_CASE("navigation in the simulator: lab -> corridor -> foyer -> corridor, ev
     for (double t : times) CHECK(t > 0.0);
   }
 }
+
+TEST_CASE("navigation in the simulator: a goal inside a wall is refused and the robot stays put") {
+  lineup::test::Observer obs(kDomain);
+  Watch w;
+  auto status_sub = obs.context.subscribe(topics::kNavStatus, [&](const msg::NavStatus& s) {
+    std::lock_guard<std::mutex> lock(w.m);
+    w.status = s;
+    w.have_status = true;
+  });
+  auto truth_sub = obs.context.subscribe(topics::kSimGroundTruth, [&](const msg::GroundTruth& g) {
+    std::lock_guard<std::mutex> lock(w.m);
+    w.truth = {g.robot_pose().x_m(), g.robot_pose().y_m(), g.robot_pose().theta_rad()};
+    w.truth_t_s = static_cast<double>(g.header().stamp_ns()) * 1e-9;
+    w.have_truth = true;
+  });
+  auto pose_sub = obs.context.subscribe(topics::kNavPose, [&](const msg::PoseEstimate&) {
+    std::lock_guard<std::mutex> lock(w.m);
+    w.have_pose = true;
+  });
+  auto select = obs.context.publisher(topics::kDriveSelect);
+  auto goal_pub = obs.context.publisher(topics::kNavGoal);
+  lineup::Host host(nav_host(LINEUP_TEST_SCENARIO_DIR "/nav_seed3.yaml", 10.0));
+  host.start();
+  msg::DriveSelect sel;
+  sel.owner(msg::VELOCITY_SOURCE_NAVIGATOR);
+  select.publish(sel);
+  REQUIRE(eventually([&] {
+    std::lock_guard<std::mutex> lock(w.m);
+    return w.have_truth && w.have_pose;
+  }, 20s));
+  lineup::geom::Pose2 before;
+  double t_before = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(w.m);
+    before = w.truth;
+    t_before = w.truth_t_s;
+  }
+  struct Bad {
+    double x_m, y_m;
+    const char* reason;
+  };
+  std::uint32_t id = 100;
+  for (const Bad& b : {Bad{9.0, 7.0, "wall"}, Bad{40.0, 5.0, "outside the map"}}) {  // the lab's east wall; beyond the map
+    ++id;
+    msg::NavGoal g;
+    lineup::set_frame_id(g.header(), "map");
+    g.target().x_m(b.x_m);
+    g.target().y_m(b.y_m);
+    g.goal_id(id);
+    g.action(msg::NAV_ACTION_GO);
+    REQUIRE(eventually([&] {
+      {
+        std::lock_guard<std::mutex> lock(w.m);
+        if (w.have_status && w.status.goal_id() == id) return true;
+      }
+      goal_pub.publish(g);
+      std::this_thread::sleep_for(50ms);
+      return false;
+    }, 10s));
+    std::lock_guard<std::mutex> lock(w.m);
+    CHECK(w.status.state() == msg::NAV_STATE_REJECTED);
+    CHECK_THAT(w.status.reason().to_string(), Catch::Contains(b.reason));
+  }
+  // Three simulated seconds later the robot has not moved.
+  REQUIRE(eventually([&] {
+    std::lock_guard<std::mutex> lock(w.m);
+    return w.truth_t_s > t_before + 3.0;
+  }, 20s));
+  std::lock_guard<std::mutex> lock(w.m);
+  CHECK(std::hypot(w.truth.x_m - before.x_m, w.truth.y_m - before.y_m) < 1e-3);
+  CHECK(std::abs(w.truth.theta_rad - before.theta_rad) < 1e-3);
+}
