@@ -27,3 +27,8 @@ target_compile_definitions(lineup_nav_sim_tests PRIVATE LINEUP_TEST_SCENARIO_DIR
 add_dependencies(lineup_nav_sim_tests lineup_component_simulator lineup_component_base_driver lineup_component_navigator
                                       lineup_component_drive_mux test_odom_pose_standin)
 set_tests_properties(lineup_nav_sim_tests PROPERTIES TIMEOUT 90)
+
+lineup_catch_test(lineup_drive_mux_component_tests 172 drive_mux_component_test.cpp)
+target_include_directories(lineup_drive_mux_component_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(lineup_drive_mux_component_tests lineup_component_drive_mux)
+set_tests_properties(lineup_drive_mux_component_tests PROPERTIES TIMEOUT 60)

@@ -56,6 +56,76 @@ struct Watch {
   double truth_t_s = 0.0;
 };
 
+// The test observer and the host under test: watches nav/status, sim/ground_truth,
+// base/bumpers and nav/pose; selects the navigator as the base's owner; sends goals.
+struct Rig {
+  lineup::test::Observer obs{kDomain};
+  Watch w;
+  lineup::Subscription status_sub = obs.context.subscribe(topics::kNavStatus, [this](const msg::NavStatus& s) {
+    std::lock_guard<std::mutex> lock(w.m);
+    w.status = s;
+    w.have_status = true;
+  });
+  lineup::Subscription truth_sub = obs.context.subscribe(topics::kSimGroundTruth, [this](const msg::GroundTruth& g) {
+    std::lock_guard<std::mutex> lock(w.m);
+    w.truth = {g.robot_pose().x_m(), g.robot_pose().y_m(), g.robot_pose().theta_rad()};
+    w.truth_t_s = static_cast<double>(g.header().stamp_ns()) * 1e-9;
+    w.have_truth = true;
+  });
+  lineup::Subscription bump_sub = obs.context.subscribe(topics::kBaseBumpers, [this](const msg::BumpPanels& b) {
+    std::lock_guard<std::mutex> lock(w.m);
+    for (int i = 0; i < b.count(); ++i) w.bumps += b.pressed()[i] ? 1 : 0;
+  });
+  lineup::Subscription pose_sub = obs.context.subscribe(topics::kNavPose, [this](const msg::PoseEstimate&) {
+    std::lock_guard<std::mutex> lock(w.m);
+    w.have_pose = true;
+  });
+  lineup::Publisher<msg::DriveSelect> select = obs.context.publisher(topics::kDriveSelect);
+  lineup::Publisher<msg::NavGoal> goal_pub = obs.context.publisher(topics::kNavGoal);
+  lineup::Host host;
+
+  Rig(const std::string& scenario, double rtf) : host(nav_host(scenario, rtf)) {}
+
+  // Starts the host, gives the navigator the base, waits for ground truth and a pose.
+  std::string start() {
+    host.start();
+    for (const auto& s : host.status()) {
+      if (s.state != lineup::ComponentState::kActive) return "component " + s.name + " not active";
+    }
+    msg::DriveSelect sel;
+    sel.owner(msg::VELOCITY_SOURCE_NAVIGATOR);
+    select.publish(sel);
+    if (!eventually([&] {
+          std::lock_guard<std::mutex> lock(w.m);
+          return w.have_truth && w.have_pose;
+        }, 20s)) {
+      return "no ground truth or no pose";
+    }
+    return "";
+  }
+
+  // The goal topic is reliable, but the navigator's reader may still be matching: resend until
+  // the navigator answers for this goal (a resend of the running goal is not a new goal).
+  bool send_goal(std::uint32_t id, double x_m, double y_m, double theta_rad) {
+    msg::NavGoal g;
+    lineup::set_frame_id(g.header(), "map");
+    g.target().x_m(x_m);
+    g.target().y_m(y_m);
+    g.target().theta_rad(theta_rad);
+    g.goal_id(id);
+    g.action(msg::NAV_ACTION_GO);
+    return eventually([&] {
+      {
+        std::lock_guard<std::mutex> lock(w.m);
+        if (w.have_status && w.status.goal_id() == id) return true;
+      }
+      goal_pub.publish(g);
+      std::this_thread::sleep_for(50ms);
+      return false;
+    }, 10s);
+  }
+};
+
 struct Leg {
   const char* name;
   double x_m, y_m, theta_deg;
@@ -63,44 +133,9 @@ struct Leg {
 
 // Runs one scenario through the legs; returns a failure description or "".
 std::string run_batch_member(const std::string& scenario, double rtf, std::vector<double>* times_s) {
-  lineup::test::Observer obs(kDomain);
-  Watch w;
-  auto status_sub = obs.context.subscribe(topics::kNavStatus, [&](const msg::NavStatus& s) {
-    std::lock_guard<std::mutex> lock(w.m);
-    w.status = s;
-    w.have_status = true;
-  });
-  auto truth_sub = obs.context.subscribe(topics::kSimGroundTruth, [&](const msg::GroundTruth& g) {
-    std::lock_guard<std::mutex> lock(w.m);
-    w.truth = {g.robot_pose().x_m(), g.robot_pose().y_m(), g.robot_pose().theta_rad()};
-    w.truth_t_s = static_cast<double>(g.header().stamp_ns()) * 1e-9;
-    w.have_truth = true;
-  });
-  auto bump_sub = obs.context.subscribe(topics::kBaseBumpers, [&](const msg::BumpPanels& b) {
-    std::lock_guard<std::mutex> lock(w.m);
-    for (int i = 0; i < b.count(); ++i) w.bumps += b.pressed()[i] ? 1 : 0;
-  });
-  auto pose_sub = obs.context.subscribe(topics::kNavPose, [&](const msg::PoseEstimate&) {
-    std::lock_guard<std::mutex> lock(w.m);
-    w.have_pose = true;
-  });
-  auto select = obs.context.publisher(topics::kDriveSelect);
-  auto goal_pub = obs.context.publisher(topics::kNavGoal);
-
-  lineup::Host host(nav_host(scenario, rtf));
-  host.start();
-  for (const auto& s : host.status()) {
-    if (s.state != lineup::ComponentState::kActive) return "component " + s.name + " not active";
-  }
-  msg::DriveSelect sel;
-  sel.owner(msg::VELOCITY_SOURCE_NAVIGATOR);
-  select.publish(sel);
-  if (!eventually([&] {
-        std::lock_guard<std::mutex> lock(w.m);
-        return w.have_truth && w.have_pose;
-      }, 20s)) {
-    return "no ground truth or no pose";
-  }
+  Rig rig(scenario, rtf);
+  Watch& w = rig.w;
+  if (auto failed = rig.start(); !failed.empty()) return failed;
 
   const Leg legs[] = {{"corridor", 12.5, 10.0, 0.0}, {"foyer", 20.0, 12.0, 45.0}, {"back to the corridor", 13.0, 9.8, 180.0}};
   std::uint32_t id = 0;
@@ -111,24 +146,7 @@ std::string run_batch_member(const std::string& scenario, double rtf, std::vecto
       std::lock_guard<std::mutex> lock(w.m);
       start_t = w.truth_t_s;
     }
-    msg::NavGoal g;
-    lineup::set_frame_id(g.header(), "map");
-    g.target().x_m(leg.x_m);
-    g.target().y_m(leg.y_m);
-    g.target().theta_rad(leg.theta_deg * M_PI / 180.0);
-    g.goal_id(id);
-    g.action(msg::NAV_ACTION_GO);
-    // The goal topic is reliable, but the navigator's reader may still be matching: resend until
-    // the navigator answers for this goal.
-    const bool answered = eventually([&] {
-      {
-        std::lock_guard<std::mutex> lock(w.m);
-        if (w.have_status && w.status.goal_id() == id) return true;
-      }
-      goal_pub.publish(g);
-      std::this_thread::sleep_for(50ms);
-      return false;
-    }, 10s);
+    const bool answered = rig.send_goal(id, leg.x_m, leg.y_m, leg.theta_deg * M_PI / 180.0);
     if (!answered) return std::string("no status for goal to the ") + leg.name;
     const bool done = eventually([&] {
       std::lock_guard<std::mutex> lock(w.m);
@@ -146,7 +164,7 @@ std::string run_batch_member(const std::string& scenario, double rtf, std::vecto
     if (err > 0.4) return std::string("at the ") + leg.name + " the robot is " + std::to_string(err) + " m off";
     if (times_s) times_s->push_back(w.truth_t_s - start_t);
   }
-  host.stop();
+  rig.host.stop();
   return "";
 }
 
@@ -163,34 +181,9 @@ TEST_CASE("navigation in the simulator: lab -> corridor -> foyer -> corridor, ev
 }
 
 TEST_CASE("navigation in the simulator: a goal inside a wall is refused and the robot stays put") {
-  lineup::test::Observer obs(kDomain);
-  Watch w;
-  auto status_sub = obs.context.subscribe(topics::kNavStatus, [&](const msg::NavStatus& s) {
-    std::lock_guard<std::mutex> lock(w.m);
-    w.status = s;
-    w.have_status = true;
-  });
-  auto truth_sub = obs.context.subscribe(topics::kSimGroundTruth, [&](const msg::GroundTruth& g) {
-    std::lock_guard<std::mutex> lock(w.m);
-    w.truth = {g.robot_pose().x_m(), g.robot_pose().y_m(), g.robot_pose().theta_rad()};
-    w.truth_t_s = static_cast<double>(g.header().stamp_ns()) * 1e-9;
-    w.have_truth = true;
-  });
-  auto pose_sub = obs.context.subscribe(topics::kNavPose, [&](const msg::PoseEstimate&) {
-    std::lock_guard<std::mutex> lock(w.m);
-    w.have_pose = true;
-  });
-  auto select = obs.context.publisher(topics::kDriveSelect);
-  auto goal_pub = obs.context.publisher(topics::kNavGoal);
-  lineup::Host host(nav_host(LINEUP_TEST_SCENARIO_DIR "/nav_seed3.yaml", 10.0));
-  host.start();
-  msg::DriveSelect sel;
-  sel.owner(msg::VELOCITY_SOURCE_NAVIGATOR);
-  select.publish(sel);
-  REQUIRE(eventually([&] {
-    std::lock_guard<std::mutex> lock(w.m);
-    return w.have_truth && w.have_pose;
-  }, 20s));
+  Rig rig(LINEUP_TEST_SCENARIO_DIR "/nav_seed3.yaml", 10.0);
+  Watch& w = rig.w;
+  REQUIRE(rig.start() == "");
   lineup::geom::Pose2 before;
   double t_before = 0.0;
   {
@@ -205,21 +198,7 @@ TEST_CASE("navigation in the simulator: a goal inside a wall is refused and the 
   std::uint32_t id = 100;
   for (const Bad& b : {Bad{9.0, 7.0, "wall"}, Bad{40.0, 5.0, "outside the map"}}) {  // the lab's east wall; beyond the map
     ++id;
-    msg::NavGoal g;
-    lineup::set_frame_id(g.header(), "map");
-    g.target().x_m(b.x_m);
-    g.target().y_m(b.y_m);
-    g.goal_id(id);
-    g.action(msg::NAV_ACTION_GO);
-    REQUIRE(eventually([&] {
-      {
-        std::lock_guard<std::mutex> lock(w.m);
-        if (w.have_status && w.status.goal_id() == id) return true;
-      }
-      goal_pub.publish(g);
-      std::this_thread::sleep_for(50ms);
-      return false;
-    }, 10s));
+    REQUIRE(rig.send_goal(id, b.x_m, b.y_m, 0.0));
     std::lock_guard<std::mutex> lock(w.m);
     CHECK(w.status.state() == msg::NAV_STATE_REJECTED);
     CHECK_THAT(w.status.reason().to_string(), Catch::Contains(b.reason));

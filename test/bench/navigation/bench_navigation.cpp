@@ -6,7 +6,7 @@
 // the known start (the localiser is not in this tree yet): its error is printed as that, not as
 // localisation error.
 //
-//   lineup_bench_navigation [--runs N] [--seed S] [--quick]
+//   lineup_bench_navigation [--runs N] [--seed S] [--quick] [--verbose]
 #include <CLI/CLI.hpp>
 #include <lineup/nav/navigator.hpp>
 #include <lineup/sim/scenario.hpp>
@@ -44,7 +44,7 @@ struct RunResult {
   std::size_t pose_err_n = 0;
 };
 
-RunResult run(sim::Scenario scenario, const std::vector<Leg>& legs) {
+RunResult run(sim::Scenario scenario, const std::vector<Leg>& legs, bool verbose) {
   sim::World world(scenario);
   nav::NavigatorConfig cfg;
   nav::Navigator navigator(world.map(), cfg);
@@ -102,6 +102,13 @@ RunResult run(sim::Scenario scenario, const std::vector<Leg>& legs) {
       result.pose_err_sq_sum += std::pow(est.x_m - truth.x_m, 2) + std::pow(est.y_m - truth.y_m, 2);
       ++result.pose_err_n;
       ++tick;
+      if (verbose && tick % 100 == 0) {
+        std::printf("  t %7.1f s  truth (%.2f, %.2f, %.2f)  estimate (%.2f, %.2f, %.2f)  %s  remaining %.1f m  "
+                    "points %zu  replans %zu\n",
+                    world.time_s(), truth.x_m, truth.y_m, truth.theta_rad, est.x_m, est.y_m, est.theta_rad,
+                    nav::to_string(navigator.status().state), navigator.status().distance_remaining_m,
+                    navigator.costmap().point_count(), navigator.replans());
+      }
     }
     lr.time_s = world.time_s() - t0;
     lr.ok = navigator.status().state == nav::GoalState::kSucceeded && !result.bumped;
@@ -119,9 +126,11 @@ int main(int argc, char** argv) {
   int runs = 5;
   std::uint64_t seed = 1;
   bool quick = false;
+  bool verbose = false;
   app.add_option("--runs", runs, "seeded runs of the route")->check(CLI::Range(1, 1000));
   app.add_option("--seed", seed, "seed of the first run (then seed+1, ...)");
   app.add_flag("--quick", quick, "smoke run: one run of one short leg, few planning repeats");
+  app.add_flag("--verbose", verbose, "print the robot's state every 10 s of simulated time");
   CLI11_PARSE(app, argc, argv);
   if (quick) runs = 1;
 
@@ -165,7 +174,7 @@ int main(int argc, char** argv) {
   for (int k = 0; k < runs; ++k) {
     sim::Scenario s = base;
     s.seed = seed + static_cast<std::uint64_t>(k);
-    const RunResult r = run(s, legs);
+    const RunResult r = run(s, legs, verbose);
     bool ok = r.legs.size() == legs.size() && !r.bumped;
     for (std::size_t i = 0; i < r.legs.size(); ++i) {
       const auto& l = r.legs[i];
