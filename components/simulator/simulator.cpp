@@ -56,6 +56,7 @@
 #include "lineup/sim/render/stereo_renderer.hpp"
 #include "lineup/sim/render/world_scene.hpp"
 #include "lineup/sim/scenario.hpp"
+#include "lineup/sim/trace.hpp"
 #include "lineup/sim/world.hpp"
 
 namespace sim_component {
@@ -178,6 +179,15 @@ class Simulator final : public lineup::Component {
     cup_lighting_.drift_amplitude = params.get_in_range<double>(
         "cup_light_drift", 0.12, 0.0, 0.45, "cup-holder image: slow brightness drift, relative amplitude");
 
+    lockstep_ = params.get<bool>("lockstep", false,
+                                 "deterministic lockstep: step only when every executor of the host is idle");
+    if (lockstep_ && rtf_ != 0.0) {
+      params.fail("lockstep", "needs real_time_factor: 0 (lockstep runs as fast as the components allow)");
+    }
+    trace_dir_ = params.get<std::string>("trace_dir", "",
+                                         "write <trace_dir>/<scenario>.csv and .png at deactivation; empty = no trace");
+    const double trace_every_s = params.get_in_range<double>("trace_every_s", 0.5, 0.01, 60.0,
+                                                             "trace sample period, simulated s");
     const auto path = resolve_config_path(scenario);
     try {
       world_ = std::make_unique<lineup::sim::World>(lineup::sim::load_scenario(path));
@@ -193,6 +203,18 @@ class Simulator final : public lineup::Component {
     truth_every_ = every(truth_hz);
     cup_every_ = every(5.0);
     camera_every_ = camera_hz > 0.0 ? every(camera_hz) : 0;
+    trace_every_ = every(1.0 / trace_every_s);
+    if (!trace_dir_.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(trace_dir_, ec);
+      if (ec || !std::filesystem::is_directory(trace_dir_)) {
+        params.fail("trace_dir", "'" + trace_dir_ + "' is not a directory that can be created: " + ec.message());
+      }
+      trace_ = std::make_unique<lineup::sim::Trace>();
+      trace_->scenario = world_->scenario().name;
+      trace_->robot_radius_m = world_->robot().params().radius_m;
+      trace_->record(*world_);
+    }
     cup_image_every_ = cup_hz > 0.0 ? every(cup_hz) : 0;
     if (cup_image_every_ > 0) cup_image_pub_ = ctx.publisher(topics::kSimCupImage);
     if (camera_every_ > 0) {
@@ -235,6 +257,9 @@ class Simulator final : public lineup::Component {
 
   void on_activate() override {
     running_ = true;
+    // Lockstep: the first poll publishes the devices (and renders the pair) at the current time
+    // once every component of the host is active.
+    lockstep_clock_sent_ = true;
     if (camera_every_ > 0 && !render_) {
       const std::uint64_t generation = ++render_generation_;  // a worker of an earlier activation is ignored
       render_ = std::make_unique<RenderWorker>(camera_config_, *scene_, [this, generation] {
@@ -242,9 +267,14 @@ class Simulator final : public lineup::Component {
           if (generation == render_generation_) on_rendered();
         });
       });
-      submit_render();  // the pair at the current time (time 0 on the first activation)
+      if (!lockstep_) submit_render();  // the pair at the current time (time 0 on the first activation)
     }
-    if (rtf_ > 0.0) {
+    if (lockstep_) {
+      // Nothing here runs on a timer: each poll runs when this executor is idle, and continues
+      // only when every other executor of the host is idle too (docs/simulator.md).
+      idle_watch_ = ctx_->watch_process_idle([this] { lockstep_poll(); });
+      ctx_->post_idle([this] { lockstep_poll(); });
+    } else if (rtf_ > 0.0) {
       wall_start_ = std::chrono::steady_clock::now();
       sim_start_ns_ = world_->time_ns();
       const auto period = std::max<Nanos>(std::chrono::milliseconds(1),
@@ -256,10 +286,12 @@ class Simulator final : public lineup::Component {
   }
   void on_deactivate() override {
     running_ = false;
+    idle_watch_.reset();
     timer_.reset();
     render_.reset();  // joins the render thread; a frame in flight is dropped
     render_busy_ = false;
     waiting_for_render_ = false;
+    write_trace();
   }
   void on_cleanup() override {
     cmd_sub_.reset();
@@ -271,6 +303,49 @@ class Simulator final : public lineup::Component {
   }
 
  private:
+  // The trace of the run so far, at every deactivation (so also on SIGINT/SIGTERM through the
+  // host's shutdown). Blocking file I/O, but in a lifecycle transition, not in a callback.
+  void write_trace() {
+    if (!trace_) return;
+    trace_->record(*world_);
+    const auto base = std::filesystem::path(trace_dir_) / (trace_->scenario.empty() ? "trace" : trace_->scenario);
+    try {
+      lineup::sim::write_trace_csv(*trace_, base.string() + ".csv");
+      lineup::sim::write_trace_png(*trace_, world_->map(), world_->places(), base.string() + ".png");
+      ctx_->log().info("trace of {:.1f} s written to {}.csv and .png", world_->time_s(), base.string());
+    } catch (const std::exception& e) {
+      ctx_->log().error("trace_dir: cannot write the trace: {}", e.what());
+    }
+  }
+
+  // Lockstep: two phases per step, each published only when the rest of the host is idle at the
+  // current simulated time. Phase 1 steps the world and publishes the clock, so that the host
+  // sets the time and every timer due at it runs (and what it causes settles); phase 2
+  // publishes the devices at that time (and the stereo pair, waiting for the render), so that
+  // components react to them with the clock already there. Samples sent inside the process are
+  // queued on the receivers' executors inside write() (Fast DDS intra-process delivery), so a
+  // quiescence check after a publish sees them.
+  void lockstep_poll() {
+    if (!running_ || render_busy_) return;  // on_rendered() polls again
+    if (!ctx_->others_quiescent(Nanos(world_->time_ns()))) return;  // the next idle executor polls again
+    if (lockstep_clock_sent_) {
+      publish_devices(false);
+      if (camera_every_ > 0 && tick_ % camera_every_ == 0) submit_render();
+      lockstep_clock_sent_ = false;
+    } else {
+      if (!advance()) {
+        if (!lockstep_finished_) {
+          lockstep_finished_ = true;  // everything has settled: say so (paused = 1)
+          publish_clock();
+        }
+        return;
+      }
+      publish_clock();
+      lockstep_clock_sent_ = true;
+    }
+    ctx_->post_idle([this] { lockstep_poll(); });  // also when nobody else had anything to do
+  }
+
   // Real time (scaled): as many steps as simulated time lags the scaled wall clock, at most 10
   // per tick (a slower machine falls behind instead of stalling the executor).
   void real_time_tick() {
@@ -328,6 +403,7 @@ class Simulator final : public lineup::Component {
       waiting_for_render_ = false;
       ctx_->post([this] { fast_batch(); });
     }
+    if (lockstep_ && running_) ctx_->post_idle([this] { lockstep_poll(); });
   }
   void publish_frame() {
     const auto& job = render_->finished();
@@ -372,6 +448,13 @@ class Simulator final : public lineup::Component {
     c.reserved().fill(0);
   }
   bool one_step() {
+    if (!advance()) return false;
+    publish_all(false);
+    if (camera_every_ > 0 && tick_ % camera_every_ == 0) submit_render();  // only when someone listens
+    return true;
+  }
+  // One world step (false at the time limit), with the device watchdog and the trace.
+  bool advance() {
     if (world_->time_up()) {
       if (!time_up_logged_) ctx_->log().info("scenario time limit reached at {:.2f} s", world_->time_s());
       time_up_logged_ = true;
@@ -383,12 +466,15 @@ class Simulator final : public lineup::Component {
     }
     world_->step();
     ++tick_;
-    publish_all(false);
-    if (camera_every_ > 0 && tick_ % camera_every_ == 0) submit_render();  // only when someone listens
+    if (trace_ && tick_ % trace_every_ == 0) trace_->record(*world_);
     return true;
   }
 
   void publish_all(bool all) {
+    publish_clock();
+    publish_devices(all);
+  }
+  void publish_clock() {
     const Nanos now(world_->time_ns());
     msg::Clock c;
     c.now_ns(static_cast<std::uint64_t>(now.count()));
@@ -397,9 +483,11 @@ class Simulator final : public lineup::Component {
     c.tick(tick_);
     c.real_time_factor(rtf_);
     c.simulated(1);
-    c.paused(world_->time_up() ? 1 : 0);
+    c.paused(world_->time_up() && (!lockstep_ || lockstep_finished_) ? 1 : 0);
     clock_pub_.publish(c);
-
+  }
+  void publish_devices(bool all) {
+    const Nanos now(world_->time_ns());
     const auto bits = world_->bump_bits();
     if (all || tick_ % odom_every_ == 0) publish_odometry(now);
     if (all || tick_ % odom_every_ == 0 || bits != last_bits_) publish_bumpers(now, bits);
@@ -613,6 +701,14 @@ class Simulator final : public lineup::Component {
   render::CupHolderCameraConfig cup_camera_;
   render::CupLighting cup_lighting_;
   lineup::Publisher<msg::MonoImage> cup_image_pub_;
+  // Lockstep and trace
+  bool lockstep_ = false;
+  bool lockstep_clock_sent_ = false;
+  bool lockstep_finished_ = false;  // the time limit is reached and the last step has settled
+  lineup::IdleWatch idle_watch_;
+  std::string trace_dir_;
+  std::uint64_t trace_every_ = 50;
+  std::unique_ptr<lineup::sim::Trace> trace_;
   std::unique_ptr<RenderWorker> render_;  // last: its thread posts into the members above
 };
 

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <stdexcept>
+#include <utility>
 
 #include "lineup/core/component.hpp"
 #include "lineup/core/executor.hpp"
@@ -70,5 +71,44 @@ Timer Context::wall_timer(Nanos period, std::function<void()> callback) {
 }
 
 void Context::post(std::function<void()> fn) { impl_->o.executor->post(std::move(fn)); }
+
+void Context::post_idle(std::function<void()> fn) { impl_->o.executor->post_idle(std::move(fn)); }
+
+bool Context::others_quiescent(Nanos t) const {
+  return Executor::all_quiescent(t, impl_->o.executor);
+}
+
+IdleWatch Context::watch_process_idle(std::function<void()> fn) {
+  Executor* own = impl_->o.executor;
+  auto alive = std::make_shared<std::atomic<bool>>(true);
+  auto pending = std::make_shared<std::atomic<bool>>(false);
+  auto callback = std::make_shared<std::function<void()>>(std::move(fn));
+  const int id = Executor::add_idle_listener([own, alive, pending, callback](const Executor& idle) {
+    if (&idle == own || !alive->load(std::memory_order_acquire)) return;
+    if (pending->exchange(true, std::memory_order_acq_rel)) return;  // one call pending is enough
+    own->post_idle([alive, pending, callback] {
+      pending->store(false, std::memory_order_release);
+      if (alive->load(std::memory_order_acquire)) (*callback)();
+    });
+  });
+  return IdleWatch(id, std::move(alive));
+}
+
+IdleWatch& IdleWatch::operator=(IdleWatch&& other) noexcept {
+  if (this != &other) {
+    reset();
+    id_ = std::exchange(other.id_, -1);
+    alive_ = std::move(other.alive_);
+  }
+  return *this;
+}
+
+void IdleWatch::reset() {
+  if (id_ < 0) return;
+  alive_->store(false, std::memory_order_release);
+  Executor::remove_idle_listener(id_);
+  id_ = -1;
+  alive_.reset();
+}
 
 }  // namespace lineup

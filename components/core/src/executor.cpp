@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -15,7 +16,20 @@ namespace lineup {
 
 namespace {
 using SteadyClock = std::chrono::steady_clock;
+
+// Idle listeners of the process (lockstep simulation). `count` lets executors skip the lock
+// when nobody listens.
+struct IdleListeners {
+  std::mutex mutex;
+  int next_id = 0;
+  std::vector<std::pair<int, std::function<void(const Executor&)>>> listeners;
+  std::atomic<int> count{0};
+};
+IdleListeners& idle_listeners() {
+  static auto* l = new IdleListeners();  // never destroyed: executors may stop during exit
+  return *l;
 }
+}  // namespace
 
 struct Executor::Impl : std::enable_shared_from_this<Executor::Impl> {
   struct SourceImpl;
@@ -25,17 +39,33 @@ struct Executor::Impl : std::enable_shared_from_this<Executor::Impl> {
 
   std::string name;
   const Clock& clock;
-  std::mutex mutex;
+  Executor* owner = nullptr;  // for idle listeners
+  mutable std::mutex mutex;
   std::condition_variable cv;
   bool running = true;
   bool dispatching = false;
   bool woken = false;
+  bool busy = false;            // a callback is running
+  bool started = false;         // dispatching was switched on at least once
+  bool idle_announced = false;  // idle listeners were told since the last callback
   std::deque<std::function<void()>> tasks;
+  std::deque<std::function<void()>> idle_tasks;
   std::deque<std::shared_ptr<SourceImpl>> ready;
   std::vector<std::shared_ptr<TimerImpl>> timers;
   std::function<void(const std::string&)> on_error;
   std::thread thread;
   int clock_listener = -1;
+
+  // The executors of this process, for lockstep quiescence queries.
+  static std::mutex& registry_mutex() {
+    static auto* m = new std::mutex();
+    return *m;
+  }
+  static std::vector<Impl*>& registry() {
+    static auto* r = new std::vector<Impl*>();
+    return *r;
+  }
+  bool quiescent_locked(Nanos t) const;
 
   void wake() {
     {
@@ -114,14 +144,19 @@ void Executor::Impl::loop() {
     if (!tasks.empty()) {
       auto task = std::move(tasks.front());
       tasks.pop_front();
+      busy = true;
+      idle_announced = false;
       lock.unlock();
       task();  // tasks report their own errors (run_sync) or must not throw (post)
       lock.lock();
+      busy = false;
       continue;
     }
     if (dispatching && !ready.empty()) {
       auto source = std::move(ready.front());
       ready.pop_front();
+      busy = true;
+      idle_announced = false;
       lock.unlock();
       try {
         source->run();
@@ -131,6 +166,7 @@ void Executor::Impl::loop() {
         report("callback on a subscription threw a non-standard exception");
       }
       lock.lock();
+      busy = false;
       continue;
     }
     // Timers: the earliest due one runs; otherwise sleep until the earliest wall deadline.
@@ -159,6 +195,8 @@ void Executor::Impl::loop() {
       due->next += due->period;
       if (due->next <= now) due->next = now + due->period;  // missed periods are skipped
       auto fn = due->fn;
+      busy = true;
+      idle_announced = false;
       lock.unlock();
       try {
         fn();
@@ -168,11 +206,35 @@ void Executor::Impl::loop() {
         report("timer callback threw a non-standard exception");
       }
       lock.lock();
+      busy = false;
       continue;
+    }
+    if (!idle_tasks.empty()) {
+      auto task = std::move(idle_tasks.front());
+      idle_tasks.pop_front();
+      busy = true;
+      idle_announced = false;
+      lock.unlock();
+      task();  // must not throw (as post)
+      lock.lock();
+      busy = false;
+      continue;
+    }
+    if (!idle_announced && idle_listeners().count.load(std::memory_order_acquire) > 0) {
+      idle_announced = true;
+      lock.unlock();
+      {
+        auto& l = idle_listeners();
+        std::lock_guard<std::mutex> listeners_lock(l.mutex);
+        for (const auto& [id, listener] : l.listeners) listener(*owner);
+      }
+      lock.lock();
+      continue;  // a listener may have posted work here
     }
     woken = false;
     auto pred = [&] {
-      return !running || woken || !tasks.empty() || (dispatching && !ready.empty());
+      return !running || woken || !tasks.empty() || !idle_tasks.empty() ||
+             (dispatching && !ready.empty());
     };
     if (earliest_wall != Nanos::max()) {
       cv.wait_until(
@@ -194,6 +256,11 @@ Executor::Executor(std::string name, const Clock& clock)
   impl_->clock_listener = const_cast<Clock&>(clock).add_listener([weak] {
     if (auto e = weak.lock()) e->wake();
   });
+  impl_->owner = this;
+  {
+    std::lock_guard<std::mutex> lock(Impl::registry_mutex());
+    Impl::registry().push_back(impl_.get());
+  }
   impl_->thread = std::thread([impl = impl_] { impl->loop(); });
   std::string thread_name = impl_->name.substr(0, 15);
   pthread_setname_np(impl_->thread.native_handle(), thread_name.c_str());
@@ -204,6 +271,10 @@ Executor::~Executor() { stop(); }
 const std::string& Executor::name() const { return impl_->name; }
 
 void Executor::stop() {
+  {
+    std::lock_guard<std::mutex> lock(Impl::registry_mutex());
+    std::erase(Impl::registry(), impl_.get());
+  }
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     if (!impl_->running && !impl_->thread.joinable()) return;
@@ -223,6 +294,7 @@ void Executor::stop() {
   }
   std::lock_guard<std::mutex> lock(impl_->mutex);
   impl_->tasks.clear();
+  impl_->idle_tasks.clear();
   impl_->ready.clear();
   impl_->timers.clear();
 }
@@ -234,6 +306,67 @@ void Executor::post(std::function<void()> fn) {
     impl_->tasks.push_back(std::move(fn));
   }
   impl_->cv.notify_one();
+}
+
+void Executor::post_idle(std::function<void()> fn) {
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    if (!impl_->running) return;
+    impl_->idle_tasks.push_back(std::move(fn));
+  }
+  impl_->cv.notify_one();
+}
+
+bool Executor::Impl::quiescent_locked(Nanos t) const {
+  if (!running) return true;
+  if (!started) return false;  // its component is still being set up
+  if (busy || !tasks.empty() || !idle_tasks.empty()) return false;
+  if (!dispatching) return true;
+  if (!ready.empty()) return false;
+  if (!clock.simulated()) return true;
+  for (const auto& timer : timers) {
+    if (!timer->wall && timer->next <= t) return false;
+  }
+  return true;
+}
+
+bool Executor::quiescent(Nanos t) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->quiescent_locked(t);
+}
+
+bool Executor::all_quiescent(Nanos t, const Executor* except) {
+  // One atomic snapshot: every executor's lock is held at once (nothing else ever holds two),
+  // so a sample handed from one executor to another between two looks cannot be missed.
+  std::lock_guard<std::mutex> registry_lock(Impl::registry_mutex());
+  std::vector<std::unique_lock<std::mutex>> locks;
+  locks.reserve(Impl::registry().size());
+  for (const Impl* e : Impl::registry()) locks.emplace_back(e->mutex);
+  for (const Impl* e : Impl::registry()) {
+    if (except != nullptr && e == except->impl_.get()) {
+      // The caller is running (busy) and may have idle tasks queued; what matters is that
+      // nothing else is waiting for it: a sample or task that arrived meanwhile.
+      if (!e->tasks.empty() || (e->dispatching && !e->ready.empty())) return false;
+      continue;
+    }
+    if (!e->quiescent_locked(t)) return false;
+  }
+  return true;
+}
+
+int Executor::add_idle_listener(std::function<void(const Executor&)> listener) {
+  auto& l = idle_listeners();
+  std::lock_guard<std::mutex> lock(l.mutex);
+  l.listeners.emplace_back(l.next_id, std::move(listener));
+  l.count.store(static_cast<int>(l.listeners.size()), std::memory_order_release);
+  return l.next_id++;
+}
+
+void Executor::remove_idle_listener(int id) {
+  auto& l = idle_listeners();
+  std::lock_guard<std::mutex> lock(l.mutex);
+  std::erase_if(l.listeners, [id](const auto& e) { return e.first == id; });
+  l.count.store(static_cast<int>(l.listeners.size()), std::memory_order_release);
 }
 
 bool Executor::in_executor_thread() const {
@@ -303,6 +436,7 @@ void Executor::set_dispatching(bool on) {
       for (auto& t : impl_->timers) t->next = (t->wall ? steady_now : clock_now) + t->period;
     }
     impl_->dispatching = on;
+    impl_->started = impl_->started || on;
     impl_->woken = true;  // timers may now be due
   }
   impl_->cv.notify_one();

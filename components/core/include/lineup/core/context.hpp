@@ -3,6 +3,7 @@
 // specs, timers on the component's clock, typed parameters and a logger. Everything a
 // component registers runs on the component's own executor thread, one callback at a time.
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -34,6 +35,22 @@ struct ContextOptions {
   const Clock* clock = nullptr;
   Parameters parameters;
   std::vector<std::pair<std::string, std::string>> remaps;  // topic name -> new name
+};
+
+// Keeps a process-idle watch alive (Context::watch_process_idle); reset() or destruction ends it.
+class LINEUP_EXPORT IdleWatch {
+ public:
+  IdleWatch() = default;
+  IdleWatch(int id, std::shared_ptr<std::atomic<bool>> alive) : id_(id), alive_(std::move(alive)) {}
+  IdleWatch(IdleWatch&& other) noexcept { *this = std::move(other); }
+  IdleWatch& operator=(IdleWatch&& other) noexcept;
+  ~IdleWatch() { reset(); }
+  explicit operator bool() const { return id_ >= 0; }
+  void reset();
+
+ private:
+  int id_ = -1;
+  std::shared_ptr<std::atomic<bool>> alive_;
 };
 
 class LINEUP_EXPORT Context {
@@ -75,6 +92,16 @@ class LINEUP_EXPORT Context {
   Timer wall_timer(Nanos period, std::function<void()> callback);
   // Runs `fn` on the component's executor soon (e.g. a result handed over from an I/O thread).
   void post(std::function<void()> fn);
+  // Runs `fn` on the component's executor once it has nothing else queued or due.
+  void post_idle(std::function<void()> fn);
+
+  // Lockstep simulation (the simulator's `lockstep` mode; docs/simulator.md). True when every
+  // other executor of this process is quiescent at `t` (no callback running, nothing queued,
+  // no timer on the simulated clock due at or before t) and nothing new is queued for this one.
+  bool others_quiescent(Nanos t) const;
+  // `fn` runs on this component's executor, after its own queued work, whenever another
+  // executor of the process has run out of work (coalesced: at most one call pending).
+  IdleWatch watch_process_idle(std::function<void()> fn);
 
   // The DDS topic name after this instance's remaps.
   std::string resolve(std::string_view topic) const;

@@ -33,6 +33,9 @@ class LINEUP_EXPORT Executor {
 
   // Runs fn on the executor thread, also while dispatching is off.
   void post(std::function<void()> fn);
+  // Runs fn on the executor thread once it has nothing else to do: no task, no signalled
+  // source (while dispatching) and no due timer.
+  void post_idle(std::function<void()> fn);
   // Runs fn on the executor thread and waits; rethrows what fn throws. Throws
   // std::runtime_error if fn does not finish within `timeout`. Runs fn inline when called
   // from the executor thread itself.
@@ -51,6 +54,22 @@ class LINEUP_EXPORT Executor {
 
   bool in_executor_thread() const;
   void stop();
+
+  // Lockstep simulation (docs/simulator.md). Every executor of the process is registered.
+  // Quiescent at t: no callback running, nothing queued (tasks, idle tasks, signalled sources
+  // while dispatching) and, while dispatching on a simulated clock, no clock timer due at or
+  // before t. Wall timers are not counted. An executor that has never dispatched (its
+  // component is still starting) is not quiescent; a stopped one, or one that stopped
+  // dispatching (a component in error), is.
+  bool quiescent(Nanos t) const;
+  // All registered executors but `except` (may be null) are quiescent at t, and `except` has no
+  // queued task or signalled source (it is the caller: running, so not idle). One atomic
+  // snapshot of all executors.
+  static bool all_quiescent(Nanos t, const Executor* except);
+  // `listener(executor)` is called (on that executor's thread, with no lock held) whenever an
+  // executor of the process runs out of work and is about to wait. It must not block.
+  static int add_idle_listener(std::function<void(const Executor&)> listener);
+  static void remove_idle_listener(int id);
 
  private:
   struct Impl;
