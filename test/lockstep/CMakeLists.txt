@@ -14,3 +14,10 @@ target_include_directories(lineup_quiescence_tests PRIVATE ${CMAKE_CURRENT_SOURC
 #   LINEUP_DOMAIN=202 test/lockstep/lockstep_determinism.sh build/apps/lineup_host/lineup_host \
 #     build/apps/lineup/lineup test/lockstep/scenarios/wander.yaml [loaded]
 add_custom_target(lineup_lockstep_fixtures ALL DEPENDS fixture_lockstep_wanderer)
+
+# Traces from the host: trace_dir gives the CSV and PNG when the host stops on SIGINT.
+add_test(NAME sim_trace_on_sigint
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/trace_on_sigint.sh $<TARGET_FILE:lineup_host>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/wander.yaml)
+lineup_test_env(sim_trace_on_sigint 203)
+set_tests_properties(sim_trace_on_sigint PROPERTIES TIMEOUT 60)
