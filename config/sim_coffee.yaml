@@ -4,11 +4,7 @@
 #   build/apps/lineup/lineup errand status --follow
 # Simulated clock: the simulator is the time source; every timer runs on simulated time.
 #
-# UNTESTED as a whole: people_detector (component), localizer, navigator, drive_mux and
-# stand_in_line are built on other branches and are written here from their topic contracts
-# (components/core/include/lineup/topics.hpp) with their default parameters; cup_camera is
-# expected to publish the rendered holder image on cup/image (no longer cup/state, which is
-# cup_detector's output).
+# Run by scripts/run.sh (quick start 1) and by test/bench/errand_trials.
 #
 # Data flow: simulator -> drivers (base, head, speech, cameras) -> people_detector, localizer,
 # cup_detector -> errand -> navigator / stand_in_line -> drive_mux (owner from drive/select) ->
@@ -22,8 +18,9 @@ components:
     library: simulator
     parameters:
       scenario: scenarios/line_of_3.yaml   # relative: against the source tree's config/
-      real_time_factor: 1.0                # 0 = as fast as possible
+      real_time_factor: 0                  # 0 = as fast as the machine allows (1 = real time)
       camera_rate_hz: 5.0
+      trace_dir: /tmp/lineup_trace         # the run's trace CSV and top-down PNG, written at the end
   # Drivers: the same on Xavier, only `backend:` differs.
   - name: base
     library: base_driver
@@ -47,8 +44,9 @@ components:
     library: cup_detector
     parameters: {debounce_frames: 3, threshold: 0.5}
   # Localisation, navigation, standing in line, arbitration.
-  - name: localizer                        # base/odom, base/laser -> nav/pose
+  - name: localizer                        # base/odom, base/sonar, base/laser -> nav/pose
     library: localizer
+    parameters: {initial_place: foyer_entrance}   # where the scenarios start the robot
   - name: navigator                        # nav/goal -> nav/cmd_vel, nav/status
     library: navigator
   - name: stand_in_line                    # line/task, people/detections -> line/cmd_vel, line/status

@@ -78,6 +78,8 @@ class NavigatorComponent final : public lineup::Component {
     cfg.costmap.inflation_m = p.get_in_range<double>("inflation_m", 0.45, 0.0, 5.0, "cost gradient beyond the radius, m");
     cfg.costmap.obstacle_persist_s =
         p.get_in_range<double>("obstacle_persist_s", 1.0, 0.0, 30.0, "sensed obstacles are kept this long, s");
+    pose_wait_s_ = p.get_in_range<double>("pose_wait_s", 10.0, 0.0, 600.0,
+                                          "a goal that arrives before the first pose waits this long for one, s");
     cfg.costmap.window_m = p.get_in_range<double>("window_m", 3.0, 0.5, 20.0, "sensed obstacles kept within, m");
     cfg.xy_tolerance_m = p.get_in_range<double>("xy_tolerance_m", 0.15, 0.01, 5.0, "default position tolerance, m");
     cfg.yaw_tolerance_rad =
@@ -156,6 +158,7 @@ class NavigatorComponent final : public lineup::Component {
   void on_goal(const msg::NavGoal& g) {
     const std::string frame(lineup::frame_id(g.header()));
     if (g.action() == msg::NAV_ACTION_CANCEL) {
+      pending_goal_.reset();
       const auto before = nav_->status().state;
       const auto s = nav_->cancel(g.goal_id());
       if (s.state != before) {
@@ -181,7 +184,19 @@ class NavigatorComponent final : public lineup::Component {
       return;
     }
     const auto X = pose();
-    if (!X) return reject("no pose yet (nav/pose and base/odom)");
+    if (!X) {
+      // Just started: hold the goal (ACCEPTED) until the first pose, up to pose_wait_s.
+      if (pose_wait_s_ <= 0.0) return reject("no pose yet (nav/pose and base/odom)");
+      if (!pending_goal_) pending_since_s_ = now_s();
+      pending_goal_ = g;
+      nav::Status s;
+      s.goal_id = g.goal_id();
+      s.state = nav::GoalState::kAccepted;
+      s.reason = "waiting for the first pose";
+      publish_status(s);
+      return;
+    }
+    pending_goal_.reset();
     nav::Goal goal;
     goal.id = g.goal_id();
     goal.target_W = pose_of(g.target());
@@ -255,6 +270,20 @@ class NavigatorComponent final : public lineup::Component {
   }
 
   void control() {
+    if (pending_goal_) {
+      const msg::NavGoal g = *pending_goal_;
+      if (pose()) {
+        on_goal(g);
+      } else if (now_s() - pending_since_s_ > pose_wait_s_) {
+        pending_goal_.reset();
+        ctx_->log().warn("goal {} rejected: no pose within {:.1f} s", g.goal_id(), pose_wait_s_);
+        nav::Status s;
+        s.goal_id = g.goal_id();
+        s.state = nav::GoalState::kRejected;
+        s.reason = "no pose yet (nav/pose and base/odom)";
+        publish_status(s);
+      }
+    }
     const bool was_active = nav_->active();
     if (!was_active) return;
     const auto before = nav_->status().state;
@@ -295,6 +324,8 @@ class NavigatorComponent final : public lineup::Component {
   std::unique_ptr<nav::Navigator> nav_;
   std::optional<geom::Pose2> odom_, X_map_odom_;
   bool bumped_ = false;
+  std::optional<msg::NavGoal> pending_goal_;  // arrived before the first pose
+  double pending_since_s_ = 0.0, pose_wait_s_ = 10.0;
   bool use_sonar_ = true, use_laser_ = true;
   double sensor_range_m_ = 2.5;
   std::uint64_t cmd_seq_ = 0, status_seq_ = 0, malformed_ = 0;

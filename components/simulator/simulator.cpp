@@ -189,8 +189,12 @@ class Simulator final : public lineup::Component {
     const double trace_every_s = params.get_in_range<double>("trace_every_s", 0.5, 0.01, 60.0,
                                                              "trace sample period, simulated s");
     const auto path = resolve_config_path(scenario);
+    const auto seed = params.get_in_range<std::int64_t>("seed", 0, 0, std::int64_t{1} << 40,
+                                                        "random seed of the world; 0 = the scenario's own");
     try {
-      world_ = std::make_unique<lineup::sim::World>(lineup::sim::load_scenario(path));
+      auto sc = lineup::sim::load_scenario(path);
+      if (seed != 0) sc.seed = static_cast<std::uint64_t>(seed);
+      world_ = std::make_unique<lineup::sim::World>(sc);
     } catch (const std::exception& e) {
       params.fail("scenario", std::string("cannot be loaded: ") + e.what());
     }

@@ -1,6 +1,8 @@
 #pragma once
 // A participant of a test's own that watches hosts from outside: a wall clock, an executor
 // (dispatching) and a Context to subscribe and publish with.
+#include <string>
+
 #include <lineup/core/context.hpp>
 #include <lineup/core/executor.hpp>
 #include <lineup/core/participant.hpp>
@@ -9,10 +11,13 @@ namespace lineup::test {
 
 class Observer {
  public:
-  explicit Observer(int domain_id)
-      : participant_([domain_id] {
+  // shm_dir: the data-sharing directory (empty: $LINEUP_SHM_DIR or the default); it must be the
+  // one of the hosts watched for zero-copy samples to be shared.
+  explicit Observer(int domain_id, std::string shm_dir = {})
+      : participant_([domain_id, &shm_dir] {
           ParticipantOptions o;
           o.domain_id = domain_id;
+          o.shm_dir = shm_dir;
           o.name = "observer";
           return o;
         }()),

@@ -126,6 +126,11 @@ struct Watch {
   int last_index = -1;
 };
 
+// The data-sharing directory of a trial's host, shared with the trial's observer.
+std::string trial_shm_dir(int domain) {
+  return "/dev/shm/lineup_trial_" + std::to_string(getpid()) + "_" + std::to_string(domain);
+}
+
 pid_t spawn_host(const Options& opt, const fs::path& config, int domain, const fs::path& log) {
   std::vector<std::string> args = {opt.host_exe.string(), "--config", config.string(), "--domain",
                                     std::to_string(domain), "--log-level", "warn"};
@@ -139,7 +144,7 @@ pid_t spawn_host(const Options& opt, const fs::path& config, int domain, const f
     if (s.rfind("LINEUP_SHM_DIR=", 0) == 0 || s.rfind("LINEUP_DOMAIN=", 0) == 0) continue;
     env.push_back(s);
   }
-  env.push_back("LINEUP_SHM_DIR=/dev/shm/lineup_trial_" + std::to_string(getpid()) + "_" + std::to_string(domain));
+  env.push_back("LINEUP_SHM_DIR=" + trial_shm_dir(domain));
   env.push_back("LINEUP_DOMAIN=" + std::to_string(domain));
   if (!std::getenv("LINEUP_DDS_PROFILES"))
     env.push_back("LINEUP_DDS_PROFILES=" + (opt.source_dir / "config/dds/lineup.xml").string());
@@ -208,7 +213,7 @@ Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::
   const fs::path config = write_deployment(opt, t, dir);
   const auto wall_start = SteadyClock::now();
 
-  lineup::test::Observer obs(domain);
+  lineup::test::Observer obs(domain, trial_shm_dir(domain));
   Watch w;
   auto status_sub = obs.context.subscribe(topics::kErrandStatus, [&](const msg::ErrandStatus& s) {
     std::lock_guard lock(w.m);
