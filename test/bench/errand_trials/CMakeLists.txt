@@ -8,3 +8,11 @@ target_compile_definitions(lineup_bench_errand_trials PRIVATE
   LINEUP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LINEUP_HOST_EXE="$<TARGET_FILE:lineup_host>")
 add_dependencies(lineup_bench_errand_trials lineup_host)
 lineup_set_warnings(lineup_bench_errand_trials)
+
+# The small fast subset in ctest: one whole errand (empty counter) through the full pipeline,
+# judged against ground truth; fails unless it succeeds. About a minute here.
+add_test(NAME errand_trial_smoke
+         COMMAND lineup_bench_errand_trials --trials 1 --families empty --require-success
+                 --wall-limit-s 400 --first-domain 225 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
+lineup_test_env(errand_trial_smoke 225)
+set_tests_properties(errand_trial_smoke PROPERTIES TIMEOUT 480)

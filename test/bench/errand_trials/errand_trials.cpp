@@ -85,6 +85,7 @@ struct Options {
   std::string places = "maps/xavier_floor.places.yaml";
   std::string return_place;  // empty: the robot's start pose
   bool keep_all = false;
+  bool require_success = false;
 };
 
 struct Trial {
@@ -340,6 +341,7 @@ int main(int argc, char** argv) {
   app.add_option("--host", opt.host_exe, "lineup_host executable")->check(CLI::ExistingFile);
   app.add_option("--out", opt.out_dir, "where failed trials keep their deployment, log and trace");
   app.add_flag("--keep-all", opt.keep_all, "keep the files of successful trials too");
+  app.add_flag("--require-success", opt.require_success, "exit 1 unless every full-mode trial succeeds (the ctest)");
   CLI11_PARSE(app, argc, argv);
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
@@ -424,5 +426,6 @@ int main(int argc, char** argv) {
   std::printf("wall %.0f s for %zu trials with %d job(s); simulated %.0f s; simulated/wall %.2f\n", wall_s, trials.size(),
               opt.jobs, sim_total_s, wall_s > 0 ? sim_total_s / wall_s : 0.0);
   std::printf("results: %s\n", (opt.out_dir / "trials.csv").c_str());
-  return g_interrupted ? 130 : 0;
+  if (g_interrupted) return 130;
+  return opt.require_success && all[0] < all[1] ? 1 : 0;
 }
