@@ -3,7 +3,7 @@
 #   build/test/bench/errand_trials/lineup_bench_errand_trials --trials 200 --modes both --jobs 2
 add_executable(lineup_bench_errand_trials errand_trials.cpp)
 target_include_directories(lineup_bench_errand_trials PRIVATE ${PROJECT_SOURCE_DIR}/test)
-target_link_libraries(lineup_bench_errand_trials PRIVATE lineup::core lineup::map CLI11::CLI11 yaml-cpp)
+target_link_libraries(lineup_bench_errand_trials PRIVATE lineup::core lineup::map lineup::line_model CLI11::CLI11 yaml-cpp)
 target_compile_definitions(lineup_bench_errand_trials PRIVATE
   LINEUP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LINEUP_HOST_EXE="$<TARGET_FILE:lineup_host>")
 add_dependencies(lineup_bench_errand_trials lineup_host)
@@ -13,6 +13,6 @@ lineup_set_warnings(lineup_bench_errand_trials)
 # judged against ground truth; fails unless it succeeds. About a minute here.
 add_test(NAME errand_trial_smoke
          COMMAND lineup_bench_errand_trials --trials 1 --families empty --require-success
-                 --wall-limit-s 400 --first-domain 225 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
+                 --wall-limit-s 900 --first-domain 225 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
 lineup_test_env(errand_trial_smoke 225)
-set_tests_properties(errand_trial_smoke PROPERTIES TIMEOUT 480)
+set_tests_properties(errand_trial_smoke PROPERTIES TIMEOUT 1000)

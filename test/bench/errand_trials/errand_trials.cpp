@@ -41,6 +41,7 @@
 #include <vector>
 
 #include <lineup/core/header.hpp>
+#include <lineup/line_model/line_model.hpp>
 #include <lineup/map/occupancy_map.hpp>
 #include <lineup/topics.hpp>
 
@@ -80,12 +81,17 @@ struct Options {
   std::uint32_t seed = 1000;
   int first_domain = 220;
   double sim_limit_s = 1200.0;
-  double wall_limit_s = 900.0;
+  double wall_limit_s = 3600.0;  // lockstep: slow machines are slow, not wrong
   double return_tolerance_m = 0.6;
   std::string places = "maps/xavier_floor.places.yaml";
   std::string return_place;  // empty: the robot's start pose
   bool keep_all = false;
   bool require_success = false;
+  std::string log_level = "info";
+  bool lockstep = true;
+  double band_tolerance_m = 0.05;   // spacing counts as inside the band within this margin
+  double band_min_fraction = 0.95;  // of the waiting time, spacing inside the band (issue 6)
+  lineup::line::PersonalSpace personal_space;  // the simulator steps only when the host's components are idle  // the hosts' log level (failed trials keep host.log)
 };
 
 struct Trial {
@@ -102,6 +108,9 @@ struct Verdict {
   double sim_s = 0.0;
   double wall_s = 0.0;
   int people_ahead_at_join = -1;
+  double waiting_s = 0.0;      // time in line with someone in front
+  double in_band_s = 0.0;      // of that, spacing inside the closest..farthest band
+  double band_fraction() const { return waiting_s > 0.0 ? in_band_s / waiting_s : 1.0; }
 };
 
 // ---- one trial ------------------------------------------------------------------------------
@@ -125,7 +134,27 @@ struct Watch {
   msg::Pose2D last;
   int last_in_line = 0;
   int last_index = -1;
+  bool let_in = false;             // someone who came later got ahead of the robot
+  double last_truth_s = -1.0;
+  double waiting_s = 0.0;
+  double in_band_s = 0.0;
 };
+
+// The spacing to the one in front by the chain of personal spaces (paper, Section 2), over the
+// time since the last ground truth.
+void judge_spacing(const Options& opt, const msg::GroundTruth& g, int idx, double dt_s, Watch& w) {
+  if (idx <= 0 || dt_s <= 0.0 || dt_s > 1.0) return;
+  for (const auto& p : g.people()) {
+    if (!p.in_line() || static_cast<int>(p.line_index()) != idx - 1) continue;
+    const lineup::line::Pose2 ahead{p.pose().x_m(), p.pose().y_m(), p.pose().theta_rad()};
+    const lineup::line::Pose2 robot{g.robot_pose().x_m(), g.robot_pose().y_m(), g.robot_pose().theta_rad()};
+    const auto band = lineup::line::chain_spacing(opt.personal_space, ahead, robot);
+    const double d = std::hypot(ahead.x_m - robot.x_m, ahead.y_m - robot.y_m);
+    w.waiting_s += dt_s;
+    if (d >= band.closest_m - opt.band_tolerance_m && d <= band.farthest_m + opt.band_tolerance_m) w.in_band_s += dt_s;
+    return;
+  }
+}
 
 // The data-sharing directory of a trial's host, shared with the trial's observer.
 std::string trial_shm_dir(int domain) {
@@ -134,7 +163,7 @@ std::string trial_shm_dir(int domain) {
 
 pid_t spawn_host(const Options& opt, const fs::path& config, int domain, const fs::path& log) {
   std::vector<std::string> args = {opt.host_exe.string(), "--config", config.string(), "--domain",
-                                    std::to_string(domain), "--log-level", "warn"};
+                                    std::to_string(domain), "--log-level", opt.log_level};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -188,6 +217,7 @@ fs::path write_deployment(const Options& opt, const Trial& t, const fs::path& di
       c["parameters"]["scenario"] = (opt.source_dir / "config" / t.scenario).string();
       c["parameters"]["seed"] = t.seed;
       c["parameters"]["real_time_factor"] = 0.0;
+      c["parameters"]["lockstep"] = opt.lockstep;
       c["parameters"]["trace_dir"] = dir.string();
     } else if (lib == "stand_in_line") {
       c["parameters"]["paper_mode"] = t.paper_mode;
@@ -224,6 +254,8 @@ Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::
   auto truth_sub = obs.context.subscribe(topics::kSimGroundTruth, [&](const msg::GroundTruth& g) {
     std::lock_guard lock(w.m);
     w.sim_s = static_cast<double>(g.header().stamp_ns()) * 1e-9;
+    const double dt_s = w.last_truth_s >= 0.0 ? w.sim_s - w.last_truth_s : 0.0;
+    w.last_truth_s = w.sim_s;
     if (!w.have_start) {
       w.start = g.robot_pose();
       w.have_start = true;
@@ -240,6 +272,9 @@ Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::
     // Cutting in: the robot given a place ahead of someone who was in line before it, i.e. its
     // index falls while the number of people ahead did not.
     if (idx >= 0 && w.last_index >= 0 && idx < w.last_index && in_line >= w.last_in_line) w.cut_in = true;
+    // Letting someone in: its index grows while it stands in line (nobody ahead left).
+    if (idx >= 0 && w.last_index >= 0 && idx > w.last_index) w.let_in = true;
+    judge_spacing(opt, g, idx, dt_s, w);
     if (idx >= 0) w.best_index = std::min(w.best_index, idx);
     w.last_index = idx;
     w.last_in_line = in_line;
@@ -269,7 +304,12 @@ Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::
     if (!ordered && w.errand_seen && w.have_start && order_pub.matched() > 0) {
       msg::ErrandOrder o;
       lineup::stamp(o.header(), lineup::Nanos{0}, 0, "map");
-      o.point_of_service(place_pose(places, "point_of_service"));
+      // NaN: the errand's own point of service (its places file), as `lineup order coffee` sends.
+      // (An order's point_of_service heading is the direction the line forms, not the places
+      // file's heading toward the counter.)
+      o.point_of_service().x_m(std::nan(""));
+      o.point_of_service().y_m(std::nan(""));
+      o.point_of_service().theta_rad(std::nan(""));
       o.return_pose(opt.return_place.empty() ? w.start : place_pose(places, opt.return_place));
       o.order_id(static_cast<std::uint32_t>(t.index + 1));
       o.action(msg::ERRAND_ACTION_START);
@@ -300,6 +340,8 @@ Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::
   v.sim_s = w.sim_s;
   v.wall_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
   v.people_ahead_at_join = w.joined ? w.first_index : -1;
+  v.waiting_s = w.waiting_s;
+  v.in_band_s = w.in_band_s;
   const double return_error_m = std::hypot(w.last.x_m() - (opt.return_place.empty() ? w.start.x_m() : place_pose(places, opt.return_place).x_m()),
                                            w.last.y_m() - (opt.return_place.empty() ? w.start.y_m() : place_pose(places, opt.return_place).y_m()));
   if (g_interrupted && reason.empty()) reason = "interrupted";
@@ -308,6 +350,10 @@ Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::
     else if (w.first_index != w.in_line_before_join)
       reason = "joined at place " + std::to_string(w.first_index) + " with " + std::to_string(w.in_line_before_join) + " in line";
     else if (w.cut_in) reason = "cut in";
+    else if (w.let_in) reason = "someone who came later got ahead of the robot";
+    else if (v.band_fraction() < opt.band_min_fraction)
+      reason = "spacing inside the band for only " + std::to_string(100.0 * v.band_fraction()) + " % of " +
+               std::to_string(w.waiting_s) + " s in line";
     else if (!w.served) reason = "never served";
     else if (!w.cup) reason = "never got the cup";
     else if (w.bumped) reason = "bumped (panels 0x" + [&] { std::ostringstream s; s << std::hex << w.bump_bits; return s.str(); }() + ")";
@@ -341,8 +387,25 @@ int main(int argc, char** argv) {
   app.add_option("--host", opt.host_exe, "lineup_host executable")->check(CLI::ExistingFile);
   app.add_option("--out", opt.out_dir, "where failed trials keep their deployment, log and trace");
   app.add_flag("--keep-all", opt.keep_all, "keep the files of successful trials too");
+  app.add_option("--log-level", opt.log_level, "log level of the hosts (host.log of each trial)")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_option("--lockstep", opt.lockstep,
+                 "lockstep: the world waits for perception and control (results do not depend on the "
+                 "machine's load); false: the world runs free");
   app.add_flag("--require-success", opt.require_success, "exit 1 unless every full-mode trial succeeds (the ctest)");
+  std::string personal_space_file = (opt.source_dir / "config/personal_space.yaml").string();
+  app.add_option("--personal-space", personal_space_file, "personal space table of the spacing judgement")
+      ->check(CLI::ExistingFile);
+  app.add_option("--band-min-fraction", opt.band_min_fraction,
+                 "fraction of the waiting time the spacing must be inside the closest..farthest band")
+      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
+  try {
+    opt.personal_space = lineup::line::load_personal_space(personal_space_file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
 
@@ -394,14 +457,14 @@ int main(int argc, char** argv) {
 
   // ---- summary: success per family, full vs paper mode
   std::ofstream csv(opt.out_dir / "trials.csv");
-  csv << "index,family,mode,seed,success,sim_s,wall_s,reason\n";
+  csv << "index,family,mode,seed,success,sim_s,wall_s,waiting_s,in_band_fraction,reason\n";
   double sim_total_s = 0.0;
   std::map<std::string, std::array<int, 4>> table;  // family -> ok_full, n_full, ok_paper, n_paper
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const auto& t = trials[i];
     const auto& v = verdicts[i];
     csv << i << ',' << t.family << ',' << (t.paper_mode ? "paper" : "full") << ',' << t.seed << ',' << v.success << ','
-        << v.sim_s << ',' << v.wall_s << ",\"" << v.reason << "\"\n";
+        << v.sim_s << ',' << v.wall_s << ',' << v.waiting_s << ',' << v.band_fraction() << ",\"" << v.reason << "\"\n";
     sim_total_s += v.sim_s;
     auto& row = table[t.family];
     const int k = t.paper_mode ? 2 : 0;
