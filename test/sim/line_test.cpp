@@ -103,7 +103,10 @@ TEST_CASE("people never stand or walk inside walls", "[line][scenarios]") {
     INFO(name);
     Scenario s = load_scenario(scenario_path(name));
     s.service.time_s = {4.0, 8.0};
-    for (auto& l : s.late_joiners) l.time_s = std::min(l.time_s, 5.0);
+    for (auto& l : s.late_joiners) {
+      l.time_s = std::min(l.time_s, 5.0);
+      l.robot_within_m = -1.0;  // every one walks in, wherever the robot is
+    }
     World w(s);
     for (int i = 0; i < 6000; ++i) {  // 60 s: people are served, leave, move up and join
       w.step();
@@ -180,6 +183,38 @@ TEST_CASE("a late joiner gets in line behind the robot when the robot is at the 
   const Person& joiner = w.people().back();
   CHECK(joiner.line_index == 3);
   check_spacing(w);
+}
+
+TEST_CASE("a robot-triggered late joiner arrives only when the robot nears the end of the line", "[line][late]") {
+  Scenario s = load_scenario(scenario_path("late_joiner"));
+  LateJoinerSpec l;
+  l.time_s = 1.0;
+  l.count = 2;
+  l.from_place = "arrival";
+  l.interval_s = 3.0;
+  l.robot_within_m = 2.5;
+  s.late_joiners = {l};
+  s.service.time_s = {100.0, 100.0};
+  World far(s);
+  const std::size_t people = far.people().size();
+  run_for(far, 20.0);  // the robot stands at the foyer entrance, far from the line
+  CHECK(far.people().size() == people);
+
+  // The robot placed behind the last person: the first arrives at once, the second 3 s later.
+  {
+    const World probe(s);
+    const Person& last = by_id(probe, probe.line().back().id);
+    const double sl = probe.line_path().project(position(last.pose));
+    s.robot.start = place_behind(probe.line_path(), s.personal_space, last.pose, sl, 0.5, 0.0).pose;
+    s.robot.start.x_m -= 0.8;  // a little further back along the (straight, eastward) line: ~1.6 m away
+  }
+  World near(s);
+  run_for(near, 1.5);
+  CHECK(near.people().size() == people + 1);
+  run_for(near, 1.0);
+  CHECK(near.people().size() == people + 1);
+  run_for(near, 2.5);
+  CHECK(near.people().size() == people + 2);
 }
 
 TEST_CASE("bystanders stand near the line without being in it", "[line][bystanders]") {

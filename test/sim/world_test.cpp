@@ -58,6 +58,7 @@ std::string scenario_error(const std::filesystem::path& p) {
 TEST_CASE("the same scenario and seed give a bit-identical trace; another seed does not", "[world][determinism]") {
   Scenario s = load_scenario(scenario_path("late_joiner"));
   s.late_joiners[0].time_s = 3.0;
+  s.late_joiners[0].robot_within_m = -1.0;  // at a time, not when the robot comes near
   const auto a = run(s, 40.0);
   const auto b = run(s, 40.0);
   CHECK(a.first == b.first);

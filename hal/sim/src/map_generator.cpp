@@ -78,6 +78,7 @@ Floor make_xavier_floor() {
   p["arrival"] = pose_deg(17.75, 1.6, 90.0);            // late joiners come in at the south door
   p["exit_waypoint"] = pose_deg(25.0, 16.4, 150.0);     // served people leave north of the line
   p["exit"] = pose_deg(22.0, 18.6, 90.0);
+  p["line_side"] = pose_deg(23.0, 17.5, -90.0);         // late joiners who walk up from the side
   return f;
 }
 

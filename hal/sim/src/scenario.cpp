@@ -251,12 +251,13 @@ Scenario load_scenario(const fs::path& path) {
     r.expect_sequence(lj, "late_joiners");
     for (std::size_t i = 0; i < lj.size(); ++i) {
       const std::string e = YamlReader::index("late_joiners", i);
-      r.check_keys(lj[i], e, {"time_s", "count", "from", "interval_s"});
+      r.check_keys(lj[i], e, {"time_s", "count", "from", "interval_s", "robot_within_m"});
       LateJoinerSpec l;
       l.time_s = r.get_number(lj[i], e, "time_s", std::nullopt, 0.0, 1e6);
       l.count = static_cast<int>(r.get_integer(lj[i], e, "count", 1, 1, 40));
       l.from_place = r.get_string(lj[i], e, "from", l.from_place);
       l.interval_s = r.get_number(lj[i], e, "interval_s", l.interval_s, 0.0, 1e4);
+      l.robot_within_m = r.get_number(lj[i], e, "robot_within_m", l.robot_within_m, 0.0, 100.0);
       s.late_joiners.push_back(l);
     }
   }

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -234,7 +235,12 @@ void World::build_people() {
       throw std::runtime_error(s.file + ": " + entry + ": place '" + l.from_place + "' is inside a wall at " +
                                at_xy(position(s.places.pose(l.from_place))));
     }
-    for (int c = 0; c < l.count; ++c) pending_.push_back({to_ns(l.time_s + c * l.interval_s), l.from_place});
+    for (int c = 0; c < l.count; ++c) {
+      // Behind a robot-triggered first one, the others wait for its trigger (spawn_late_joiners).
+      const bool waits = l.robot_within_m >= 0.0 && c > 0;
+      pending_.push_back({waits ? std::numeric_limits<std::int64_t>::max() : to_ns(l.time_s + c * l.interval_s),
+                          l.from_place, c == 0 ? l.robot_within_m : -1.0, l.interval_s, static_cast<int>(j)});
+    }
   }
   std::stable_sort(pending_.begin(), pending_.end(),
                    [](const Pending& a, const Pending& b) { return a.time_ns < b.time_ns; });
@@ -444,9 +450,37 @@ void World::update_robot_membership() {
 // --- people ---
 
 void World::spawn_late_joiners() {
-  while (!pending_.empty() && pending_.front().time_ns <= time_ns_) {
-    const Pending p = pending_.front();
-    pending_.erase(pending_.begin());
+  // The end of the line as the robot would approach it (robot-triggered arrivals).
+  auto robot_near_end = [&](double within_m) {
+    Vec2 end = position(scenario_.places.pose("point_of_service"));
+    for (auto it = line_.rbegin(); it != line_.rend(); ++it) {
+      if (!it->is_robot) {
+        end = position(people_[index_of(it->id)].pose);
+        break;
+      }
+    }
+    return norm(position(robot_.pose()) - end) <= within_m;
+  };
+  for (std::size_t k = 0; k < pending_.size();) {
+    Pending& q = pending_[k];
+    if (q.time_ns > time_ns_) {
+      ++k;
+      continue;
+    }
+    if (q.robot_within_m >= 0.0) {
+      if (!robot_near_end(q.robot_within_m)) {
+        ++k;
+        continue;
+      }
+      // Triggered: the rest of its group follows at its interval from now.
+      std::int64_t t = time_ns_;
+      for (Pending& r : pending_) {
+        if (&r != &q && r.group == q.group) r.time_ns = (t += to_ns(r.interval_s));
+      }
+      log("the robot is within " + std::to_string(q.robot_within_m) + " m of the end of the line");
+    }
+    const Pending p = q;
+    pending_.erase(pending_.begin() + static_cast<std::ptrdiff_t>(k));
     Agent a = draw_line_agent(-1);  // no per-person facing
     a.activity = Activity::kArriving;
     const BodyShape body = draw_body(scenario_.bodies, {}, people_rng_);

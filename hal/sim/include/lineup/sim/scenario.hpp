@@ -41,10 +41,13 @@ struct LineSpec {
 };
 
 struct LateJoinerSpec {
-  double time_s = 0.0;
+  double time_s = 0.0;               // not before this time
   int count = 1;
   std::string from_place = "arrival";
   double interval_s = 2.0;
+  // >= 0: not before the robot comes this close to the end of the line (the last person in it,
+  // or the point of service when nobody is): a race for the last place, as in the paper's failures.
+  double robot_within_m = -1.0;
 };
 
 enum class BystanderNear { kLast, kHead };

@@ -112,6 +112,9 @@ class World {
   struct Pending {
     std::int64_t time_ns = 0;
     std::string from_place;
+    double robot_within_m = -1.0;  // < 0: no condition on the robot
+    double interval_s = 0.0;       // after the one before it of the same group, once triggered
+    int group = -1;                // late_joiners[group]
   };
 
   void build_people();
