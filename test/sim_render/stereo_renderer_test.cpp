@@ -212,6 +212,37 @@ TEST_CASE("same inputs give identical images; threads do not change them", "[ren
   CHECK(reuse.left.data == f1.left.data);
 }
 
+TEST_CASE("the background cache gives the same images as rendering from scratch", "[renderer][cache]") {
+  // The cameras stand still while people walk, leave the view and come back; then the head
+  // pans. Every frame of the caching renderer must equal a fresh renderer's, bit for bit.
+  OccupancyMap map = lr::test::room_map(8.0, 8.0, -2.0, -4.0);
+  lr::test::fill(map, 5.0, -1.0, 5.3, 1.0);
+  const lr::StaticScene scene(map, {lr::Box{{3.5, -1.2, 0.3}, 1.0, 0.5, 1.0, 7}});
+  lr::StereoCameraConfig cfg = lr::StereoCameraConfig{}.scaled(0.5);
+  lr::StereoCameraConfig uncached = cfg;
+  uncached.background_cache = false;
+  lr::StereoRenderer cached(cfg);
+  const Pose2 robot{0.1, 0.0, 0.05};
+  lineup::sim::render::HeadState head{0.1, 0.05};
+  int frame = 0;
+  auto check = [&](const std::vector<Person>& people) {
+    INFO("frame " << frame);
+    const lr::StereoFrame a = cached.render(scene, people, robot, head, 50 + frame);
+    const lr::StereoFrame b = lr::StereoRenderer(uncached).render(scene, people, robot, head, 50 + frame);
+    CHECK(a.left.data == b.left.data);
+    CHECK(a.right.data == b.right.data);
+    CHECK(a.depth.data == b.depth.data);
+    CHECK(a.labels.data == b.labels.data);
+    ++frame;
+  };
+  for (double x = 1.5; x <= 4.0; x += 0.5) check({lr::test::person(1, x, 0.4 - 0.2 * x, 1.0 + x, 11)});
+  check({});  // everyone gone: what people covered must come back as background
+  check({lr::test::person(2, 2.5, -0.3, 0.0, 12), lr::test::person(3, 3.2, 0.6, 2.0, 13)});
+  head.pan_rad = 0.3;  // the cameras move: the cache starts over
+  check({lr::test::person(2, 2.5, -0.3, 0.0, 12)});
+  check({lr::test::person(2, 2.6, -0.2, 0.0, 12)});
+}
+
 TEST_CASE("wall depth equals an independent 2-D cast for every pixel", "[renderer]") {
   // Thin walls, a pillar and a doorway, seen from several poses: the renderer's per-frame wall
   // table must agree with casting each pixel's ray through the grid.

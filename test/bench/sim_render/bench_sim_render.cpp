@@ -1,6 +1,8 @@
 // Benchmark: time to render one stereo pair (default 640x480) of the simulated foyer with 0, 3 and
 // 6 people in line at the counter, on one thread unless --threads says otherwise. Prints wall time
-// (mean, median, min) and the median CPU time of the process per pair.
+// (mean, median, min) and the median CPU time of the process per pair, from scratch (camera moving:
+// no background cache) and with the camera standing still (the static scene cached, people traced
+// again), and the ratio of the two CPU times.
 //
 //   lineup_bench_sim_render [--renders N] [--threads T] [--scale S] [--supersample K] [--quick]
 #include <algorithm>
@@ -141,46 +143,58 @@ int main(int argc, char** argv) {
   counter.depth_m = 0.7;
   counter.height_m = 1.0;
   try {
-    lr::StereoRenderer renderer(cfg);
+    lr::StereoCameraConfig uncached_cfg = cfg;
+    uncached_cfg.background_cache = false;
+    lr::StereoRenderer uncached(uncached_cfg);
+    lr::StereoRenderer cached(cfg);
     const lr::StaticScene scene(foyer(), {counter});
     std::printf(
         "stereo pair %dx%d, f = %.0f px, B = %.2f m, supersample %d, %d thread(s), %d renders\n",
         cfg.width_px, cfg.height_px, cfg.focal_px, cfg.baseline_m, cfg.supersample, cfg.threads,
         args.renders);
-    std::printf("%-8s %10s %10s %10s %10s %10s\n", "people", "mean_ms", "median_ms", "min_ms",
-                "cpu_med_ms", "pairs/s");
+    std::printf("%-8s %-8s %10s %10s %10s %10s %10s\n", "people", "camera", "mean_ms", "median_ms",
+                "min_ms", "cpu_med_ms", "pairs/s");
     lr::StereoFrame frame;
     // The robot stands behind the line, looking at the counter.
     const Pose2 robot{1.2, 3.7, 0.05};
     const lr::HeadState head{0.0, 0.08};
     for (int n : {0, 3, 6}) {
-      const std::vector<Person> people = line_of(n);
-      renderer.render(scene, people, robot, head, 0, frame);  // warm-up
-      std::vector<double> ms;
-      std::vector<double> cpu_ms;
-      for (int i = 0; i < args.renders; ++i) {
-        const double c0 = process_cpu_ms();
-        const auto t0 = std::chrono::steady_clock::now();
-        renderer.render(scene, people, robot, head, static_cast<std::uint64_t>(i + 1), frame);
-        const auto t1 = std::chrono::steady_clock::now();
-        cpu_ms.push_back(process_cpu_ms() - c0);
-        ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      }
-      int person_px = 0;
-      for (lr::Label l : frame.labels.data)
-        person_px += lr::label_kind(l) == lr::SurfaceKind::kPerson;
-      const double mean = std::accumulate(ms.begin(), ms.end(), 0.0) / ms.size();
-      std::vector<double> sorted = ms;
-      std::sort(sorted.begin(), sorted.end());
-      const double median = sorted[sorted.size() / 2];
-      std::sort(cpu_ms.begin(), cpu_ms.end());
-      std::printf(
-          "%-8d %10.2f %10.2f %10.2f %10.2f %10.1f   (%.1f%% of the left image on people)\n", n,
-          mean, median, sorted.front(), cpu_ms[cpu_ms.size() / 2], 1000.0 / mean,
-          100.0 * person_px / static_cast<double>(frame.labels.data.size()));
-      if (person_px == 0 && n > 0) {
-        std::fprintf(stderr, "error: no person visible in the %d-person scene\n", n);
-        return 1;
+      double cpu_moving_ms = 0.0;
+      for (lr::StereoRenderer* r : {&uncached, &cached}) {
+        lr::StereoRenderer& renderer = *r;
+        const bool still = r == &cached;
+        const std::vector<Person> people = line_of(n);
+        renderer.render(scene, people, robot, head, 0, frame);  // warm-up (fills the cache)
+        std::vector<double> ms;
+        std::vector<double> cpu_ms;
+        for (int i = 0; i < args.renders; ++i) {
+          const double c0 = process_cpu_ms();
+          const auto t0 = std::chrono::steady_clock::now();
+          renderer.render(scene, people, robot, head, static_cast<std::uint64_t>(i + 1), frame);
+          const auto t1 = std::chrono::steady_clock::now();
+          cpu_ms.push_back(process_cpu_ms() - c0);
+          ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        }
+        int person_px = 0;
+        for (lr::Label l : frame.labels.data)
+          person_px += lr::label_kind(l) == lr::SurfaceKind::kPerson;
+        const double mean = std::accumulate(ms.begin(), ms.end(), 0.0) / ms.size();
+        std::vector<double> sorted = ms;
+        std::sort(sorted.begin(), sorted.end());
+        const double median = sorted[sorted.size() / 2];
+        std::sort(cpu_ms.begin(), cpu_ms.end());
+        const double cpu_med = cpu_ms[cpu_ms.size() / 2];
+        std::printf(
+            "%-8d %-8s %10.2f %10.2f %10.2f %10.2f %10.1f   (%.1f%% of the left image on people)",
+            n, still ? "still" : "moving", mean, median, sorted.front(), cpu_med, 1000.0 / mean,
+            100.0 * person_px / static_cast<double>(frame.labels.data.size()));
+        if (still && cpu_med > 0.0) std::printf("  moving/still %.1fx", cpu_moving_ms / cpu_med);
+        std::printf("\n");
+        if (!still) cpu_moving_ms = cpu_med;
+        if (person_px == 0 && n > 0) {
+          std::fprintf(stderr, "error: no person visible in the %d-person scene\n", n);
+          return 1;
+        }
       }
     }
   } catch (const std::exception& e) {

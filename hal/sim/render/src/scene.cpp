@@ -2,6 +2,7 @@
 
 #include "mip_texture.hpp"
 
+#include <atomic>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -24,6 +25,11 @@ bool inside_box(const Box& b, double x, double y) {
   return std::abs(lx) <= 0.5 * b.length_m && std::abs(ly) <= 0.5 * b.depth_m;
 }
 
+std::uint64_t next_scene_id() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1);
+}
+
 int floor_clamped(double g, int n) {
   const double f = std::floor(g);
   if (f < 0.0) return 0;
@@ -36,13 +42,13 @@ int floor_clamped(double g, int n) {
 StaticScene::StaticScene() : StaticScene(std::vector<Box>{}, SceneStyle{}) {}
 
 StaticScene::StaticScene(std::vector<Box> boxes, SceneStyle style)
-    : style_(style), boxes_(std::move(boxes)) {
+    : style_(style), boxes_(std::move(boxes)), id_(next_scene_id()) {
   validate_style();
   textures_ = detail::scene_textures(style_);
 }
 
 StaticScene::StaticScene(const OccupancyMap& map, std::vector<Box> boxes, SceneStyle style)
-    : style_(style), boxes_(std::move(boxes)) {
+    : style_(style), boxes_(std::move(boxes)), id_(next_scene_id()) {
   validate_style();
   textures_ = detail::scene_textures(style_);
   const std::string where = "occupancy map '" + map.name + "'";

@@ -383,6 +383,22 @@ struct Frame {
   StereoFrame* out = nullptr;
   std::array<const WallTable*, 2> walls{};
   const SceneTextures* textures = nullptr;
+  struct BackgroundCache* background = nullptr;  // null: no cache
+};
+
+// What the static scene (floor, ceiling, walls, boxes: everything but people) gave each pixel
+// for one pair of camera poses: the grey level before noise and, for the left camera, depth and
+// label. A pixel is cached once it has been traced with no person among its candidates, which is
+// exactly how it would be traced again; pixels that people may cover are always traced. While the
+// robot and its head stand still (most of the time in line), only the people are traced again,
+// and the images are bit-identical to rendering from scratch.
+struct BackgroundCache {
+  std::uint64_t scene_id = 0;
+  std::array<CameraPose, 2> cam{};
+  std::array<std::vector<float>, 2> grey;
+  std::array<std::vector<std::uint8_t>, 2> valid;
+  std::vector<float> depth;
+  std::vector<Label> label;
 };
 
 struct RowScratch {
@@ -622,11 +638,27 @@ void render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix
   Label* label_row =
       cam == 0 ? f.out->labels.data.data() + static_cast<std::size_t>(v) * k.width_px : nullptr;
   const std::uint64_t stream = f.stream[cam];
+  BackgroundCache* bg = f.background;
+  const std::size_t row0 = static_cast<std::size_t>(v) * k.width_px;
   Hit h;
   for (int u = 0; u < k.width_px; ++u) {
     pix.people.clear();
     for (const PersonGeom* g : row.people) {
       if (u >= g->screen[cam].u0 && u <= g->screen[cam].u1) pix.people.push_back(g);
+    }
+    const std::size_t idx = row0 + static_cast<std::size_t>(u);
+    const bool static_pixel = pix.people.empty();
+    if (bg && static_pixel && bg->valid[cam][idx]) {
+      float grey = bg->grey[cam][idx];
+      if (cam == 0) {
+        depth_row[u] = bg->depth[idx];
+        label_row[u] = bg->label[idx];
+      }
+      if (f.sigma > 0.0f) {
+        grey += f.sigma * pixel_gaussian(f.gauss, stream, static_cast<std::uint32_t>(v * k.width_px + u));
+      }
+      grey_row[u] = to_grey(grey);
+      continue;
     }
     pix.boxes.clear();
     for (const BoxGeom* b : row.boxes) {
@@ -661,6 +693,16 @@ void render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix
       label_row[u] = label_of(f, h);
     }
     float grey = sum * static_cast<float>(inv_ss * inv_ss);
+    if (bg) {
+      bg->valid[cam][idx] = static_pixel ? 1 : 0;
+      if (static_pixel) {
+        bg->grey[cam][idx] = grey;
+        if (cam == 0) {
+          bg->depth[idx] = depth_row[u];
+          bg->label[idx] = label_row[u];
+        }
+      }
+    }
     if (f.sigma > 0.0f) {
       grey +=
           f.sigma * pixel_gaussian(f.gauss, stream, static_cast<std::uint32_t>(v * k.width_px + u));
@@ -744,6 +786,7 @@ struct StereoRenderer::Impl {
   std::vector<detail::PersonGeom> people;
   std::vector<detail::BoxGeom> boxes;
   std::array<detail::WallTable, 2> walls;
+  detail::BackgroundCache background;
 };
 
 StereoRenderer::StereoRenderer(StereoCameraConfig config) : impl_(std::make_unique<Impl>()) {
@@ -844,6 +887,25 @@ void StereoRenderer::render(const StaticScene& scene, std::span<const Person> pe
   }
   f.people = &impl_->people;
   f.boxes = &impl_->boxes;
+  if (cfg.background_cache) {
+    BackgroundCache& bg = impl_->background;
+    const std::size_t n = static_cast<std::size_t>(k.width_px) * k.height_px;
+    auto same = [](const CameraPose& a, const CameraPose& b) {
+      return a.o.x == b.o.x && a.o.y == b.o.y && a.o.z == b.o.z && a.R == b.R;
+    };
+    if (bg.scene_id != scene.id_ || !same(bg.cam[0], f.cam[0]) || !same(bg.cam[1], f.cam[1]) ||
+        bg.depth.size() != n) {
+      bg.scene_id = scene.id_;
+      bg.cam = f.cam;
+      for (int c = 0; c < 2; ++c) {
+        bg.grey[c].assign(n, 0.0f);
+        bg.valid[c].assign(n, 0);
+      }
+      bg.depth.assign(n, 0.0f);
+      bg.label.assign(n, Label{});
+    }
+    f.background = &bg;
+  }
   f.textures = scene.textures_.get();
   for (int c = 0; c < 2; ++c) {
     build_wall_table(scene, f.cam[c], k, impl_->walls[c]);

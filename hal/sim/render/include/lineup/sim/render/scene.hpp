@@ -91,6 +91,9 @@ class StaticScene {
   std::vector<std::uint8_t> free_rings_;
   // Baked floor, wall and ceiling textures (shared between scenes of the same style).
   std::shared_ptr<const detail::SceneTextures> textures_;
+  // Unique per constructed scene (copies share it: same content): the renderer's background
+  // cache is valid only for the scene it was filled from.
+  std::uint64_t id_ = 0;
 };
 
 }  // namespace lineup::sim::render
