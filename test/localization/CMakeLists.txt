@@ -7,6 +7,16 @@ lineup_set_warnings(lineup_localization_tests)
 add_test(NAME lineup_localization_tests COMMAND lineup_localization_tests)
 set_tests_properties(lineup_localization_tests PROPERTIES TIMEOUT 60)
 
+# The filter on the simulator's world in process (no DDS): the localized flag while turning.
+add_executable(lineup_localization_sim_world_tests turn_in_place_test.cpp)
+target_link_libraries(lineup_localization_sim_world_tests PRIVATE lineup_catch_main lineup::localization lineup::sim)
+target_include_directories(lineup_localization_sim_world_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(lineup_localization_sim_world_tests PRIVATE
+  LINEUP_TEST_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+lineup_set_warnings(lineup_localization_sim_world_tests)
+add_test(NAME lineup_localization_sim_world_tests COMMAND lineup_localization_sim_world_tests)
+set_tests_properties(lineup_localization_sim_world_tests PROPERTIES TIMEOUT 60)
+
 lineup_catch_test(lineup_localizer_sim_tests 160 localizer_sim_test.cpp)
 target_include_directories(lineup_localizer_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(lineup_localizer_sim_tests PRIVATE lineup::map)

@@ -27,6 +27,7 @@
 #include "lineup/localizer/mcl.hpp"
 #include "lineup/sim/scenario.hpp"
 #include "lineup/sim/world.hpp"
+#include "sim_scans.hpp"
 #include "waypoint_driver.hpp"
 
 namespace geom = lineup::geom;
@@ -36,30 +37,6 @@ namespace sim = lineup::sim;
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-loc::RangeScan sonar_scan(const sim::SonarParams& p, const sim::RangeScan& r) {
-  loc::RangeScan s;
-  s.beam_width_rad = p.beam_width_rad;
-  s.range_min_m = p.min_range_m;
-  s.range_max_m = p.max_range_m;
-  const auto geometry = sim::sonar_geometry(p);
-  for (std::size_t i = 0; i < r.ranges_m.size() && i < geometry.size(); ++i) {
-    const double range = std::isnan(r.ranges_m[i]) ? std::numeric_limits<double>::infinity() : r.ranges_m[i];
-    s.beams.push_back({geom::position(geometry[i]), geometry[i].theta_rad, range});
-  }
-  return s;
-}
-
-loc::RangeScan laser_scan(const sim::LaserParams& p, const sim::RangeScan& r) {
-  loc::RangeScan s;
-  s.range_min_m = p.min_range_m;
-  s.range_max_m = p.max_range_m;
-  for (std::size_t i = 0; i < r.ranges_m.size(); ++i) {
-    const double range = std::isnan(r.ranges_m[i]) ? std::numeric_limits<double>::infinity() : r.ranges_m[i];
-    s.beams.push_back({p.mount_R, sim::laser_ray_bearing_rad(p, static_cast<int>(i)), range});
-  }
-  return s;
-}
 
 struct RunResult {
   double converge_s = -1.0;  // < 0: never within bounds to the end
@@ -119,8 +96,8 @@ RunResult run_once(const sim::Scenario& base, std::uint64_t seed, int particles,
     // 10 Hz: sonar and laser at the same instant; the filter updates when it moved enough.
     const geom::Pose2 odom = world.odometry().pose;
     if (mcl.update_due(odom)) {
-      const auto sonar = sonar_scan(world.sonar_params(), world.sense_sonar());
-      const auto laser = laser_scan(world.laser_params(), world.sense_laser());
+      const auto sonar = lineup::test::sonar_scan(world.sonar_params(), world.sense_sonar());
+      const auto laser = lineup::test::laser_scan(world.laser_params(), world.sense_laser());
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = thread_cpu_ms();
       mcl.update(odom, &sonar, &laser);

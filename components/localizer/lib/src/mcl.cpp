@@ -146,7 +146,7 @@ void Mcl::initialize(const Pose2& X_MB, double spread_m, double spread_rad, cons
   odom_at_update_ = X_OB;
   initialized_ = true;
   updated_ = false;
-  w_slow_ = w_fast_ = 0.0;
+  w_slow_ = w_fast_ = fit_ = 0.0;
   refresh_estimate();
 }
 
@@ -157,7 +157,7 @@ void Mcl::initialize_global(const Pose2& X_OB) {
   odom_at_update_ = X_OB;
   initialized_ = true;
   updated_ = false;
-  w_slow_ = w_fast_ = 0.0;
+  w_slow_ = w_fast_ = fit_ = 0.0;
   refresh_estimate();
 }
 
@@ -256,7 +256,7 @@ UpdateStats Mcl::update(const Pose2& X_OB, const RangeScan* sonar, const RangeSc
   odom_at_update_ = X_OB;
 
   const std::size_t n = particles_.size();
-  std::vector<double> logw(n);
+  std::vector<double> logw(n), fits(n);
   double fit_sum = 0.0, prior_sum = 0.0;
   bool any_beams = false;
   for (std::size_t i = 0; i < n; ++i) {
@@ -273,6 +273,7 @@ UpdateStats Mcl::update(const Pose2& X_OB, const RangeScan* sonar, const RangeSc
     }
     if (field_.signed_distance_m({p.X_MB.x_m, p.X_MB.y_m}) < params_.clearance_m) tempered += kImpossibleLog;
     const double fit = beams > 0 ? std::exp(raw / beams) : 0.0;
+    fits[i] = fit;
     any_beams = any_beams || beams > 0;
     fit_sum += p.weight * fit;
     prior_sum += p.weight;
@@ -284,15 +285,22 @@ UpdateStats Mcl::update(const Pose2& X_OB, const RangeScan* sonar, const RangeSc
     particles_[i].weight = std::exp(logw[i] - max_log);
     total += particles_[i].weight;
   }
-  for (auto& p : particles_) p.weight /= total;
+  double posterior_fit = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    particles_[i].weight /= total;
+    posterior_fit += particles_[i].weight * fits[i];
+  }
 
   if (any_beams) {
     stats.fit = prior_sum > 0.0 ? fit_sum / prior_sum : 0.0;
+    stats.posterior_fit = posterior_fit;
     if (w_slow_ <= 0.0) {
       w_slow_ = w_fast_ = stats.fit;
+      fit_ = posterior_fit;
     } else {
       w_slow_ += params_.alpha_slow * (stats.fit - w_slow_);
       w_fast_ += params_.alpha_fast * (stats.fit - w_fast_);
+      fit_ += params_.alpha_fast * (posterior_fit - fit_);
     }
   }
 
@@ -301,6 +309,11 @@ UpdateStats Mcl::update(const Pose2& X_OB, const RangeScan* sonar, const RangeSc
     std::uniform_real_distribution<double> u(0.0, 1.0 / count);
     particles_ = low_variance_resample(particles_, count, u(rng_));
     stats.resampled = true;
+    // The estimate is the posterior's: particles injected now are guesses for the next update
+    // to weigh, not part of the belief (counted at 1/N they would spread it over the map).
+    ++updates_;
+    updated_ = true;
+    refresh_estimate();
     const double frac =
         w_slow_ > 0.0 ? std::clamp(1.0 - w_fast_ / w_slow_, 0.0, params_.max_injection_fraction) : 0.0;
     const int inject = static_cast<int>(std::floor(frac * count));
@@ -309,6 +322,7 @@ UpdateStats Mcl::update(const Pose2& X_OB, const RangeScan* sonar, const RangeSc
       for (int k = 0; k < inject; ++k) particles_[pick(rng_)].X_MB = random_free_pose();
     }
     stats.injected = inject;
+    return stats;
   }
   ++updates_;
   updated_ = true;
@@ -318,7 +332,7 @@ UpdateStats Mcl::update(const Pose2& X_OB, const RangeScan* sonar, const RangeSc
 
 void Mcl::refresh_estimate() {
   Estimate e = mean_and_covariance(particles_);
-  e.fit = w_fast_;
+  e.fit = fit_;
   const double sxy = std::sqrt(std::max(0.0, 0.5 * (e.covariance[0] + e.covariance[4])));
   const double sth = std::sqrt(std::max(0.0, e.covariance[8]));
   // 0 at the localized threshold of the fit, 1 for a perfect fit.

@@ -28,8 +28,13 @@
 //    1 - w_fast / w_slow (at most max_injection_fraction) of the resampled particles is drawn
 //    uniformly over the free map, so the filter can recover from a kidnapping.
 //  * Estimate: weighted mean (circular mean of the heading) and its 3x3 covariance over
-//    (x_m, y_m, theta_rad); localized when the spread and the sensor fit are within bounds,
-//    else a reason.
+//    (x_m, y_m, theta_rad) of the posterior, taken before injection (injected particles are
+//    guesses for the next update to weigh; counted at 1/N each they would spread the estimate
+//    over the map whenever a view that fits worse, such as people in line, triggers injection).
+//    Localized when the spread and the fit are within bounds, else a reason. The fit for that is
+//    the posterior-weighted beam likelihood (how well the readings fit where the filter believes
+//    the robot is), averaged at alpha_fast; the prior-weighted one (how well they fit the cloud
+//    before weighting, low right after initialisation with a wide spread) drives injection only.
 
 #include <array>
 #include <cstdint>
@@ -110,7 +115,7 @@ void validate(const MclParams& p);
 struct Estimate {
   Pose2 X_MB;
   std::array<double, 9> covariance{};  // row-major over (x_m, y_m, theta_rad)
-  double fit = 0.0;                    // short-term geometric-mean beam likelihood, 0..1
+  double fit = 0.0;                    // short-term posterior-weighted geometric-mean beam likelihood, 0..1
   double confidence = 0.0;             // 0..1
   bool localized = false;
   std::string reason;                  // why not localized (empty when localized)
@@ -126,7 +131,8 @@ double effective_sample_size(const std::vector<Particle>& particles);
 struct UpdateStats {
   bool resampled = false;
   int injected = 0;
-  double fit = 0.0;  // this update's mean beam likelihood over the particles (prior weights)
+  double fit = 0.0;            // this update's mean beam likelihood over the particles (prior weights)
+  double posterior_fit = 0.0;  // ... weighted by the posterior
 };
 
 class Mcl {
@@ -174,6 +180,7 @@ class Mcl {
   bool updated_ = false;  // since the last initialisation
   double w_slow_ = 0.0;
   double w_fast_ = 0.0;
+  double fit_ = 0.0;  // short-term average of the posterior fit (the estimate's)
   Estimate estimate_;
   std::uint64_t updates_ = 0;
 };
