@@ -13,19 +13,12 @@ target_include_directories(lineup_drive_mux_tests PRIVATE ${PROJECT_SOURCE_DIR}/
 lineup_set_warnings(lineup_drive_mux_tests)
 add_test(NAME lineup_drive_mux_tests COMMAND lineup_drive_mux_tests)
 
-# The test-side localiser stand-in (dead reckoning from the known start; not ground truth).
-add_library(test_odom_pose_standin MODULE odom_pose_standin.cpp)
-target_link_libraries(test_odom_pose_standin PRIVATE lineup::core lineup::map)
-set_target_properties(test_odom_pose_standin PROPERTIES OUTPUT_NAME lineup_test_odom_pose_standin PREFIX lib
-                                                        LIBRARY_OUTPUT_DIRECTORY "${LINEUP_BUILD_COMPONENT_DIR}")
-
 lineup_catch_test(lineup_nav_sim_tests 171 nav_sim_test.cpp)
 target_link_libraries(lineup_nav_sim_tests PRIVATE lineup::map)
 target_include_directories(lineup_nav_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_compile_definitions(lineup_nav_sim_tests PRIVATE LINEUP_TEST_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
-                                                        LINEUP_TEST_MAP_DIR="${PROJECT_SOURCE_DIR}/config/maps")
+target_compile_definitions(lineup_nav_sim_tests PRIVATE LINEUP_TEST_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 add_dependencies(lineup_nav_sim_tests lineup_component_simulator lineup_component_base_driver lineup_component_navigator
-                                      lineup_component_drive_mux test_odom_pose_standin)
+                                      lineup_component_drive_mux lineup_component_localizer)
 set_tests_properties(lineup_nav_sim_tests PROPERTIES TIMEOUT 90)
 
 lineup_catch_test(lineup_drive_mux_component_tests 172 drive_mux_component_test.cpp)

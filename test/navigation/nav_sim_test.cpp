@@ -1,16 +1,20 @@
 // Navigation in the simulator, one in-process host on the simulated clock: simulator +
-// base_driver (sim) + drive_mux + navigator + the test-side odometry pose stand-in (dead
-// reckoning, not ground truth). The test observer selects the navigator as the base's owner,
+// base_driver (sim) + drive_mux + localizer (MCL on odometry, sonar and laser against the map,
+// told the start pose) + navigator. The test observer selects the navigator as the base's owner,
 // sends goals from the lab through the corridor into the foyer, and checks against
-// sim/ground_truth and base/bumpers that every run of the seeded batch arrives without a bump.
+// sim/ground_truth and base/bumpers that every run of the seeded batch arrives without a bump,
+// that nav/pose stays close to the truth and localized; one run starts the localizer 0.5 m and
+// 20 degrees off the true start.
 #include <catch2/catch.hpp>
 #include <lineup/core/header.hpp>
 #include <lineup/core/host.hpp>
-#include <lineup/map/occupancy_map.hpp>
+#include <lineup/geom/geometry.hpp>
 #include <lineup/topics.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -27,9 +31,9 @@ namespace {
 
 constexpr int kDomain = 171;
 
-lineup::HostConfig nav_host(const std::string& scenario, double rtf) {
-  const auto places = lineup::map::load_places(LINEUP_TEST_MAP_DIR "/xavier_floor.places.yaml");
-  const auto home = places.pose("lab_home");
+// `localizer_start`: the localizer's start parameters (initial_place or initial_pose).
+lineup::HostConfig nav_host(const std::string& scenario, double rtf,
+                            const std::string& localizer_start = "initial_place: lab_home") {
   const std::string yaml =
       "host: {name: nav_sim_test, domain: " + std::to_string(kDomain) + ", clock: sim}\n"
       "components:\n"
@@ -38,9 +42,7 @@ lineup::HostConfig nav_host(const std::string& scenario, double rtf) {
       ", camera_rate_hz: 0}}\n"
       "  - {name: base, library: base_driver, parameters: {backend: sim}}\n"
       "  - {name: mux, library: drive_mux}\n"
-      "  - {name: pose, library: test_odom_pose_standin, parameters: {start_x_m: " + std::to_string(home.x_m) +
-      ", start_y_m: " + std::to_string(home.y_m) + ", start_theta_deg: " + std::to_string(home.theta_rad * 180 / M_PI) +
-      "}}\n"
+      "  - {name: localizer, library: localizer, parameters: {" + localizer_start + "}}\n"
       "  - {name: navigator, library: navigator}\n";
   return lineup::parse_host_config(yaml, "<nav_sim_test>");
 }
@@ -54,6 +56,11 @@ struct Watch {
   int bumps = 0;
   bool have_pose = false;
   double truth_t_s = 0.0;
+  // nav/pose against sim/ground_truth at equal stamps, once the localizer first said localized.
+  std::map<std::uint64_t, lineup::geom::Pose2> truth_by_stamp;
+  bool localized_once = false;
+  int pose_samples = 0, not_localized = 0;
+  double err_sq = 0.0, err_max_m = 0.0, head_max_rad = 0.0;
 };
 
 // The test observer and the host under test: watches nav/status, sim/ground_truth,
@@ -71,20 +78,33 @@ struct Rig {
     w.truth = {g.robot_pose().x_m(), g.robot_pose().y_m(), g.robot_pose().theta_rad()};
     w.truth_t_s = static_cast<double>(g.header().stamp_ns()) * 1e-9;
     w.have_truth = true;
+    w.truth_by_stamp[g.header().stamp_ns()] = w.truth;
+    while (w.truth_by_stamp.size() > 2000) w.truth_by_stamp.erase(w.truth_by_stamp.begin());
   });
   lineup::Subscription bump_sub = obs.context.subscribe(topics::kBaseBumpers, [this](const msg::BumpPanels& b) {
     std::lock_guard<std::mutex> lock(w.m);
     for (int i = 0; i < b.count(); ++i) w.bumps += b.pressed()[i] ? 1 : 0;
   });
-  lineup::Subscription pose_sub = obs.context.subscribe(topics::kNavPose, [this](const msg::PoseEstimate&) {
+  lineup::Subscription pose_sub = obs.context.subscribe(topics::kNavPose, [this](const msg::PoseEstimate& e) {
     std::lock_guard<std::mutex> lock(w.m);
     w.have_pose = true;
+    w.localized_once = w.localized_once || e.localized() == 1;
+    const auto it = w.truth_by_stamp.find(e.header().stamp_ns());
+    if (!w.localized_once || it == w.truth_by_stamp.end()) return;
+    const auto& t = it->second;
+    const double err = std::hypot(e.pose().x_m() - t.x_m, e.pose().y_m() - t.y_m);
+    ++w.pose_samples;
+    w.not_localized += e.localized() == 1 ? 0 : 1;
+    w.err_sq += err * err;
+    w.err_max_m = std::max(w.err_max_m, err);
+    w.head_max_rad = std::max(w.head_max_rad, std::abs(lineup::geom::wrap_angle(e.pose().theta_rad() - t.theta_rad)));
   });
   lineup::Publisher<msg::DriveSelect> select = obs.context.publisher(topics::kDriveSelect);
   lineup::Publisher<msg::NavGoal> goal_pub = obs.context.publisher(topics::kNavGoal);
   lineup::Host host;
 
-  Rig(const std::string& scenario, double rtf) : host(nav_host(scenario, rtf)) {}
+  Rig(const std::string& scenario, double rtf, const std::string& localizer_start = "initial_place: lab_home")
+      : host(nav_host(scenario, rtf, localizer_start)) {}
 
   // Starts the host, gives the navigator the base, waits for ground truth and a pose.
   std::string start() {
@@ -131,9 +151,15 @@ struct Leg {
   double x_m, y_m, theta_deg;
 };
 
+struct Localisation {
+  int samples = 0, not_localized = 0;
+  double rms_m = 0.0, max_m = 0.0, max_head_deg = 0.0;
+};
+
 // Runs one scenario through the legs; returns a failure description or "".
-std::string run_batch_member(const std::string& scenario, double rtf, std::vector<double>* times_s) {
-  Rig rig(scenario, rtf);
+std::string run_batch_member(const std::string& scenario, double rtf, const std::string& localizer_start,
+                             std::vector<double>* times_s, Localisation* loc) {
+  Rig rig(scenario, rtf, localizer_start);
   Watch& w = rig.w;
   if (auto failed = rig.start(); !failed.empty()) return failed;
 
@@ -159,24 +185,48 @@ std::string run_batch_member(const std::string& scenario, double rtf, std::vecto
              w.status.reason().to_string();
     }
     if (w.bumps > 0) return std::string("bumped on the way to the ") + leg.name;
-    // Ground truth: dead reckoning drifts a little; the robot is where it was sent within 0.4 m.
+    // Ground truth: within the goal tolerance (0.15 m) plus a localisation error.
     const double err = std::hypot(w.truth.x_m - leg.x_m, w.truth.y_m - leg.y_m);
-    if (err > 0.4) return std::string("at the ") + leg.name + " the robot is " + std::to_string(err) + " m off";
+    if (err > 0.3) return std::string("at the ") + leg.name + " the robot is " + std::to_string(err) + " m off";
     if (times_s) times_s->push_back(w.truth_t_s - start_t);
   }
   rig.host.stop();
+  std::lock_guard<std::mutex> lock(w.m);
+  loc->samples = w.pose_samples;
+  loc->not_localized = w.not_localized;
+  loc->rms_m = w.pose_samples ? std::sqrt(w.err_sq / w.pose_samples) : 0.0;
+  loc->max_m = w.err_max_m;
+  loc->max_head_deg = w.head_max_rad * 180.0 / M_PI;
   return "";
 }
 
 }  // namespace
 
-TEST_CASE("navigation in the simulator: lab -> corridor -> foyer -> corridor, every seed, no bump") {
-  for (const char* s : {"nav_seed1.yaml", "nav_seed2.yaml", "nav_person_in_corridor.yaml"}) {
+TEST_CASE("navigation in the simulator on the localizer: lab -> corridor -> foyer -> corridor, every seed, no bump") {
+  struct Run {
+    const char* scenario;
+    const char* localizer_start;
+  };
+  // lab_home is (5, 11, 0 deg); nav_seed2's localizer is told (5.3, 11.4, 20 deg): 0.5 m, 20 deg off.
+  for (const Run r : {Run{"nav_seed1.yaml", "initial_place: lab_home"},
+                      Run{"nav_person_in_corridor.yaml", "initial_place: lab_home"},
+                      Run{"nav_seed2.yaml", "initial_pose: [5.3, 11.4, 20.0]"}}) {
     std::vector<double> times;
-    const std::string failure = run_batch_member(std::string(LINEUP_TEST_SCENARIO_DIR "/") + s, 10.0, &times);
-    INFO("scenario " << s);
+    Localisation loc;
+    const std::string failure =
+        run_batch_member(std::string(LINEUP_TEST_SCENARIO_DIR "/") + r.scenario, 10.0, r.localizer_start, &times, &loc);
+    INFO("scenario " << r.scenario << ", localizer " << r.localizer_start);
+    WARN(r.scenario << ": nav/pose vs ground truth RMS " << loc.rms_m << " m, max " << loc.max_m << " m, max heading "
+                    << loc.max_head_deg << " deg; not localized in " << loc.not_localized << " of " << loc.samples
+                    << " samples");
     CHECK(failure == "");
+    CHECK(times.size() == 3);
     for (double t : times) CHECK(t > 0.0);
+    CHECK(loc.samples > 150);  // nav/pose samples with a ground truth of the same stamp (~1 in 10)
+    CHECK(loc.rms_m < 0.10);
+    CHECK(loc.max_m < 0.25);
+    CHECK(loc.max_head_deg < 6.0);
+    CHECK(loc.not_localized == 0);  // once localized, the flag stays (turns included)
   }
 }
 

@@ -1,28 +1,38 @@
 // Navigation benchmark (issue 5): planning time on the floor plan, time to goal against the
-// straight-line lower bound (distance / max speed), success rate over a seeded batch, and the
-// pose error against ground truth. The navigator's core (lineup::navigation) drives the
-// simulator's World in process (no DDS), at the navigator's control period in simulated time,
-// with the sonar ring and the laser stripe as obstacle input. The pose is dead reckoning from
-// the known start (the localiser is not in this tree yet): its error is printed as that, not as
-// localisation error.
+// straight-line lower bound (distance / max speed), success and bumps per run over a seeded
+// batch, and the localisation error against ground truth. The navigator's core
+// (lineup::navigation) drives the simulator's World in process (no DDS) at the navigator's
+// control period in simulated time, with the sonar ring and the laser stripe as obstacle input;
+// the pose it gets is the localiser's (lineup::localization, MCL on odometry + sonar + laser
+// against the map, as the localizer component runs it: updates after 0.1 m or 10 degrees, the
+// pose between updates X_MO * X_OB), started from the known start pose or --offset-m /
+// --offset-deg off it (in a seeded direction).
 //
-//   lineup_bench_navigation [--runs N] [--seed S] [--quick] [--verbose]
+//   lineup_bench_navigation [--runs N] [--seed S] [--offset-m M] [--offset-deg D] [--scenario F]
+//                           [--quick] [--verbose]
 #include <CLI/CLI.hpp>
 #include <lineup/nav/navigator.hpp>
 #include <lineup/sim/scenario.hpp>
 #include <lineup/sim/sensors.hpp>
 #include <lineup/sim/world.hpp>
+#include <lineup/localizer/mcl.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <numeric>
+#include <random>
+#include <string>
 #include <vector>
+
+#include "sim_scans.hpp"
 
 namespace nav = lineup::nav;
 namespace sim = lineup::sim;
 namespace geom = lineup::geom;
+namespace loc = lineup::localizer;
 
 namespace {
 
@@ -39,20 +49,83 @@ struct LegResult {
 
 struct RunResult {
   std::vector<LegResult> legs;
-  bool bumped = false;
-  double pose_err_sq_sum = 0.0;
+  int bumps = 0;  // ticks with a bump panel pressed
+  double pose_err_sq_sum = 0.0, pose_err_max_m = 0.0;
+  double head_err_sq_sum = 0.0, head_err_max_rad = 0.0;
   std::size_t pose_err_n = 0;
+  std::size_t not_localized_n = 0;  // samples not localized after the first localized one
+  double localized_after_s = -1.0;  // the first localized estimate, s after the start
 };
 
-RunResult run(sim::Scenario scenario, const std::vector<Leg>& legs, bool verbose) {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+RunResult run(sim::Scenario scenario, const std::vector<Leg>& legs, double offset_m, double offset_deg, bool verbose) {
   sim::World world(scenario);
   nav::NavigatorConfig cfg;
   nav::Navigator navigator(world.map(), cfg);
-  const geom::Pose2 start = world.robot_state().pose;  // the known start pose
   const auto sonar_poses = sim::sonar_geometry(world.sonar_params());
   const double period_s = cfg.controller.period_s;
   const int steps_per_tick = static_cast<int>(std::lround(period_s / scenario.step_s));
+
+  // The localiser, told the start pose (offset in a seeded direction, if asked).
+  std::mt19937_64 rng(scenario.seed * 7919 + 3);
+  std::uniform_real_distribution<double> dir(-std::numbers::pi, std::numbers::pi);
+  const double a = dir(rng);
+  const double sign = dir(rng) > 0.0 ? 1.0 : -1.0;
+  const geom::Pose2 truth_start = world.robot_state().pose;
+  const geom::Pose2 told{truth_start.x_m + offset_m * std::cos(a), truth_start.y_m + offset_m * std::sin(a),
+                         geom::wrap_angle(truth_start.theta_rad + sign * offset_deg * kDeg)};
+  const loc::MclParams mp;
+  loc::Mcl mcl(world.map(), mp, scenario.seed);
+  mcl.initialize(told, 0.6, 25.0 * kDeg, world.odometry().pose);  // the component's initial spread
+  const auto pose = [&] { return geom::compose(mcl.X_MO(), world.odometry().pose); };
   RunResult result;
+  // Sonar and laser at 10 Hz (every tick, as the navigator's period is 0.1 s): the filter
+  // updates when it moved enough; the navigator gets the points placed by the current pose.
+  std::vector<geom::Vec2> pts;
+  const auto sense = [&] {
+    const auto sonar = world.sense_sonar();
+    const auto laser = world.sense_laser();
+    const geom::Pose2 odom = world.odometry().pose;
+    if (mcl.update_due(odom)) {
+      const auto ss = lineup::test::sonar_scan(world.sonar_params(), sonar);
+      const auto ls = lineup::test::laser_scan(world.laser_params(), laser);
+      mcl.update(odom, &ss, &ls);
+    }
+    const geom::Pose2 X = pose();
+    pts.clear();
+    for (std::size_t i = 0; i < sonar.ranges_m.size() && i < sonar_poses.size(); ++i) {
+      const double r = sonar.ranges_m[i];
+      if (!std::isfinite(r) || r > 2.5) continue;
+      const auto& S = sonar_poses[i];
+      pts.push_back(geom::to_world(X, geom::Vec2{S.x_m, S.y_m} + r * geom::unit(S.theta_rad)));
+    }
+    const auto& lp = world.laser_params();
+    for (std::size_t i = 0; i < laser.ranges_m.size(); ++i) {
+      const double r = laser.ranges_m[i];
+      if (!std::isfinite(r) || r > 2.5) continue;
+      const double b = sim::laser_ray_bearing_rad(lp, static_cast<int>(i));
+      pts.push_back(geom::to_world(X, lp.mount_R + r * geom::unit(b)));
+    }
+    navigator.add_obstacles(pts, world.time_s());
+  };
+  const auto record = [&] {
+    const geom::Pose2 truth = world.robot_state().pose;
+    const geom::Pose2 est = pose();
+    const double e2 = std::pow(est.x_m - truth.x_m, 2) + std::pow(est.y_m - truth.y_m, 2);
+    const double eh = std::abs(geom::wrap_angle(est.theta_rad - truth.theta_rad));
+    result.pose_err_sq_sum += e2;
+    result.pose_err_max_m = std::max(result.pose_err_max_m, std::sqrt(e2));
+    result.head_err_sq_sum += eh * eh;
+    result.head_err_max_rad = std::max(result.head_err_max_rad, eh);
+    if (result.localized_after_s < 0.0 && mcl.estimate().localized) result.localized_after_s = world.time_s();
+    if (result.localized_after_s >= 0.0 && !mcl.estimate().localized) ++result.not_localized_n;
+    ++result.pose_err_n;
+  };
+  // The first scans: the filter's first update (the navigator component, too, starts on the
+  // first nav/pose, localized or not).
+  sense();
+  for (int k = 0; k < steps_per_tick; ++k) world.step();
   std::uint32_t id = 0;
   for (const Leg& leg : legs) {
     LegResult lr;
@@ -62,7 +135,6 @@ RunResult run(sim::Scenario scenario, const std::vector<Leg>& legs, bool verbose
     nav::Goal goal;
     goal.id = ++id;
     goal.target_W = leg.target;
-    const auto pose = [&] { return geom::compose(start, world.odometry().pose); };
     const nav::Status s = navigator.go(goal, pose(), world.time_s());
     if (s.state != nav::GoalState::kAccepted) {
       lr.why = "rejected: " + s.reason;
@@ -72,46 +144,29 @@ RunResult run(sim::Scenario scenario, const std::vector<Leg>& legs, bool verbose
     lr.path_m = s.distance_remaining_m;
     int tick = 0;
     while (navigator.active() && !world.time_up()) {
-      // Sensors at 10 Hz (every tick here, as the navigator's period is 0.1 s).
+      sense();
       const geom::Pose2 X = pose();
-      std::vector<geom::Vec2> pts;
-      const auto sonar = world.sense_sonar();
-      for (std::size_t i = 0; i < sonar.ranges_m.size() && i < sonar_poses.size(); ++i) {
-        const double r = sonar.ranges_m[i];
-        if (!std::isfinite(r) || r > 2.5) continue;
-        const auto& S = sonar_poses[i];
-        pts.push_back(geom::to_world(X, geom::Vec2{S.x_m, S.y_m} + r * geom::unit(S.theta_rad)));
-      }
-      const auto laser = world.sense_laser();
-      const auto& lp = world.laser_params();
-      for (std::size_t i = 0; i < laser.ranges_m.size(); ++i) {
-        const double r = laser.ranges_m[i];
-        if (!std::isfinite(r) || r > 2.5) continue;
-        const double a = sim::laser_ray_bearing_rad(lp, static_cast<int>(i));
-        pts.push_back(geom::to_world(X, lp.mount_R + r * geom::unit(a)));
-      }
-      navigator.add_obstacles(pts, world.time_s());
       const nav::Command c = navigator.tick(X, world.time_s(), world.bump_bits() != 0);
       world.command_velocity(c.v_mps, c.omega_radps);
       for (int k = 0; k < steps_per_tick; ++k) {
         world.step();
-        if (world.bump_bits() != 0) result.bumped = true;
+        if (world.bump_bits() != 0) ++result.bumps;
       }
-      const geom::Pose2 truth = world.robot_state().pose;
-      const geom::Pose2 est = pose();
-      result.pose_err_sq_sum += std::pow(est.x_m - truth.x_m, 2) + std::pow(est.y_m - truth.y_m, 2);
-      ++result.pose_err_n;
+      record();
       ++tick;
       if (verbose && tick % 100 == 0) {
-        std::printf("  t %7.1f s  truth (%.2f, %.2f, %.2f)  estimate (%.2f, %.2f, %.2f)  %s  remaining %.1f m  "
+        const geom::Pose2 truth = world.robot_state().pose;
+        const geom::Pose2 est = pose();
+        std::printf("  t %7.1f s  truth (%.2f, %.2f, %.2f)  estimate (%.2f, %.2f, %.2f) %s  %s  remaining %.1f m  "
                     "points %zu  replans %zu\n",
                     world.time_s(), truth.x_m, truth.y_m, truth.theta_rad, est.x_m, est.y_m, est.theta_rad,
+                    mcl.estimate().localized ? "localized" : mcl.estimate().reason.c_str(),
                     nav::to_string(navigator.status().state), navigator.status().distance_remaining_m,
                     navigator.costmap().point_count(), navigator.replans());
       }
     }
     lr.time_s = world.time_s() - t0;
-    lr.ok = navigator.status().state == nav::GoalState::kSucceeded && !result.bumped;
+    lr.ok = navigator.status().state == nav::GoalState::kSucceeded && result.bumps == 0;
     if (!lr.ok) lr.why = std::string(nav::to_string(navigator.status().state)) + ": " + navigator.status().reason;
     result.legs.push_back(lr);
     if (!lr.ok) return result;
@@ -122,19 +177,25 @@ RunResult run(sim::Scenario scenario, const std::vector<Leg>& legs, bool verbose
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Navigation benchmark: planning time, time to goal vs the straight-line bound, success rate"};
+  CLI::App app{"Navigation benchmark: planning time, localisation error, time to goal vs the straight-line bound, "
+               "success and bumps per run"};
   int runs = 5;
   std::uint64_t seed = 1;
+  double offset_m = 0.0, offset_deg = 0.0;
   bool quick = false;
   bool verbose = false;
+  std::string scenario_file = LINEUP_BENCH_SCENARIO;
   app.add_option("--runs", runs, "seeded runs of the route")->check(CLI::Range(1, 1000));
   app.add_option("--seed", seed, "seed of the first run (then seed+1, ...)");
+  app.add_option("--offset-m", offset_m, "the localiser's start pose this far off the truth, m")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--offset-deg", offset_deg, "... and this far off in heading, degrees")->check(CLI::Range(0.0, 45.0));
+  app.add_option("--scenario", scenario_file, "scenario (people, noise); the robot starts at its start pose");
   app.add_flag("--quick", quick, "smoke run: one run of one short leg, few planning repeats");
   app.add_flag("--verbose", verbose, "print the robot's state every 10 s of simulated time");
   CLI11_PARSE(app, argc, argv);
   if (quick) runs = 1;
 
-  const std::string scenario_file = LINEUP_BENCH_SCENARIO;
   sim::Scenario base = sim::load_scenario(scenario_file);
   const auto& places = base.places;
 
@@ -167,35 +228,50 @@ int main(int argc, char** argv) {
     legs.push_back({"foyer -> line_approach", places.pose("line_approach")});
     legs.push_back({"line_approach -> lab_home", places.pose("lab_home")});
   }
-  int successes = 0;
+  std::printf("scenario %s; localiser started %.2f m and %.1f deg off the true start\n", scenario_file.c_str(),
+              offset_m, offset_deg);
+  int successes = 0, bumped_runs = 0;
   std::vector<double> ratios;
-  double err_sq = 0.0;
-  std::size_t err_n = 0;
+  double err_sq = 0.0, head_sq = 0.0, err_max = 0.0, head_max = 0.0;
+  std::size_t err_n = 0, not_localized_n = 0;
   for (int k = 0; k < runs; ++k) {
     sim::Scenario s = base;
     s.seed = seed + static_cast<std::uint64_t>(k);
-    const RunResult r = run(s, legs, verbose);
-    bool ok = r.legs.size() == legs.size() && !r.bumped;
+    const RunResult r = run(s, legs, offset_m, offset_deg, verbose);
+    bool ok = r.legs.size() == legs.size() && r.bumps == 0;
+    const auto sd = static_cast<unsigned long long>(s.seed);
     for (std::size_t i = 0; i < r.legs.size(); ++i) {
       const auto& l = r.legs[i];
       ok = ok && l.ok;
-      std::printf("seed %llu  %-26s %s  time %6.1f s  bound %6.1f s  ratio %.2f  path %.1f m%s%s\n",
-                  static_cast<unsigned long long>(s.seed), legs[i].name, l.ok ? "ok  " : "FAIL", l.time_s,
-                  l.lower_bound_s, l.lower_bound_s > 0 ? l.time_s / l.lower_bound_s : 0.0, l.path_m,
-                  l.why.empty() ? "" : "  ", l.why.c_str());
+      std::printf("seed %llu  %-26s %s  time %6.1f s  bound %6.1f s  ratio %.2f  path %.1f m%s%s\n", sd,
+                  legs[i].name, l.ok ? "ok  " : "FAIL", l.time_s, l.lower_bound_s,
+                  l.lower_bound_s > 0 ? l.time_s / l.lower_bound_s : 0.0, l.path_m, l.why.empty() ? "" : "  ",
+                  l.why.c_str());
       if (l.ok) ratios.push_back(l.time_s / l.lower_bound_s);
     }
-    if (r.bumped) std::printf("seed %llu  BUMPED\n", static_cast<unsigned long long>(s.seed));
+    const double n = static_cast<double>(std::max<std::size_t>(1, r.pose_err_n));
+    std::printf("seed %llu  run %s  bumps %d  localized after %.1f s  localisation RMS %.3f m (max %.3f m), "
+                "%.2f deg (max %.2f deg)  then not localized in %zu of %zu samples\n",
+                sd, ok ? "ok" : "FAILED", r.bumps, r.localized_after_s, std::sqrt(r.pose_err_sq_sum / n),
+                r.pose_err_max_m, std::sqrt(r.head_err_sq_sum / n) / kDeg, r.head_err_max_rad / kDeg,
+                r.not_localized_n, r.pose_err_n);
     successes += ok ? 1 : 0;
+    bumped_runs += r.bumps > 0 ? 1 : 0;
     err_sq += r.pose_err_sq_sum;
+    head_sq += r.head_err_sq_sum;
+    err_max = std::max(err_max, r.pose_err_max_m);
+    head_max = std::max(head_max, r.head_err_max_rad);
     err_n += r.pose_err_n;
+    not_localized_n += r.not_localized_n;
   }
   const double mean_ratio = ratios.empty() ? 0.0 : std::accumulate(ratios.begin(), ratios.end(), 0.0) / ratios.size();
-  std::printf("success %d / %d runs (%zu legs each, no bump)\n", successes, runs, legs.size());
-  std::printf("time to goal / straight-line bound (distance / %.2f m/s): mean %.2f over %zu legs\n",
-              nav::ControllerConfig{}.max_v_mps, mean_ratio, ratios.size());
-  std::printf("localisation error RMS: n/a (no localiser in this tree); dead-reckoning pose (the stand-in) "
-              "error RMS vs ground truth %.3f m\n",
-              err_n ? std::sqrt(err_sq / err_n) : 0.0);
+  const double max_ratio = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
+  std::printf("success %d / %d runs (%zu legs each), runs with a bump: %d\n", successes, runs, legs.size(), bumped_runs);
+  std::printf("time to goal / straight-line bound (distance / %.2f m/s): mean %.2f, max %.2f over %zu legs\n",
+              nav::ControllerConfig{}.max_v_mps, mean_ratio, max_ratio, ratios.size());
+  const double n = static_cast<double>(std::max<std::size_t>(1, err_n));
+  std::printf("localisation error vs ground truth while driving (10 Hz): RMS %.3f m, max %.3f m; heading RMS %.2f deg, "
+              "max %.2f deg; once localized, not localized in %zu of %zu samples\n",
+              std::sqrt(err_sq / n), err_max, std::sqrt(head_sq / n) / kDeg, head_max / kDeg, not_localized_n, err_n);
   return successes == runs ? 0 : 2;
 }
