@@ -1,9 +1,13 @@
 #pragma once
 // The simulator's range readings (lineup::sim, in process) as the localisation library's scans,
 // the way the localizer component converts base/sonar and base/laser: +inf or NaN from the
-// simulator is "no echo" (+inf). For tests and benchmarks that step sim::World directly.
+// simulator is "no echo" (+inf). For tests and benchmarks that step sim::World directly. And
+// the start pose a filter is told when it starts off the truth.
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <numbers>
+#include <random>
 
 #include "lineup/geom/geometry.hpp"
 #include "lineup/localizer/mcl.hpp"
@@ -33,6 +37,16 @@ inline localizer::RangeScan laser_scan(const sim::LaserParams& p, const sim::Ran
     s.beams.push_back({p.mount_R, sim::laser_ray_bearing_rad(p, static_cast<int>(i)), range});
   }
   return s;
+}
+
+// The truth moved offset_m in a direction and turned offset_rad to a side, both drawn from `seed`.
+inline geom::Pose2 offset_start(const geom::Pose2& truth, double offset_m, double offset_rad, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> dir(-std::numbers::pi, std::numbers::pi);
+  const double a = dir(rng);
+  const double sign = dir(rng) > 0.0 ? 1.0 : -1.0;
+  return {truth.x_m + offset_m * std::cos(a), truth.y_m + offset_m * std::sin(a),
+          geom::wrap_angle(truth.theta_rad + sign * offset_rad)};
 }
 
 }  // namespace lineup::test

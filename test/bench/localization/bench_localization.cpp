@@ -20,7 +20,6 @@
 #include <cstdio>
 #include <ctime>
 #include <numbers>
-#include <random>
 #include <vector>
 
 #include "lineup/geom/geometry.hpp"
@@ -63,13 +62,8 @@ RunResult run_once(const sim::Scenario& base, std::uint64_t seed, int particles,
   sc.time_limit_s = max_sim_s + 10.0;
   sim::World world(sc);
 
-  std::mt19937_64 rng(seed * 7919 + 1);
-  std::uniform_real_distribution<double> dir(-std::numbers::pi, std::numbers::pi);
-  const double a = dir(rng);
-  const double sign = dir(rng) > 0.0 ? 1.0 : -1.0;
-  const geom::Pose2 truth0 = world.robot_state().pose;
-  const geom::Pose2 told{truth0.x_m + offset_m * std::cos(a), truth0.y_m + offset_m * std::sin(a),
-                         geom::wrap_angle(truth0.theta_rad + sign * offset_deg * kDeg)};
+  const geom::Pose2 told = lineup::test::offset_start(world.robot_state().pose, offset_m, offset_deg * kDeg,
+                                                      seed * 7919 + 1);
 
   loc::MclParams mp;
   mp.particles = particles;

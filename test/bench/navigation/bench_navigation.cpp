@@ -23,7 +23,6 @@
 #include <cstdio>
 #include <numbers>
 #include <numeric>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -68,13 +67,8 @@ RunResult run(sim::Scenario scenario, const std::vector<Leg>& legs, double offse
   const int steps_per_tick = static_cast<int>(std::lround(period_s / scenario.step_s));
 
   // The localiser, told the start pose (offset in a seeded direction, if asked).
-  std::mt19937_64 rng(scenario.seed * 7919 + 3);
-  std::uniform_real_distribution<double> dir(-std::numbers::pi, std::numbers::pi);
-  const double a = dir(rng);
-  const double sign = dir(rng) > 0.0 ? 1.0 : -1.0;
-  const geom::Pose2 truth_start = world.robot_state().pose;
-  const geom::Pose2 told{truth_start.x_m + offset_m * std::cos(a), truth_start.y_m + offset_m * std::sin(a),
-                         geom::wrap_angle(truth_start.theta_rad + sign * offset_deg * kDeg)};
+  const geom::Pose2 told =
+      lineup::test::offset_start(world.robot_state().pose, offset_m, offset_deg * kDeg, scenario.seed * 7919 + 3);
   const loc::MclParams mp;
   loc::Mcl mcl(world.map(), mp, scenario.seed);
   mcl.initialize(told, 0.6, 25.0 * kDeg, world.odometry().pose);  // the component's initial spread
