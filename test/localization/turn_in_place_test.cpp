@@ -1,10 +1,10 @@
-// The localised flag while turning on the spot: MCL (lineup::localization) on the simulator's
+// The localized flag while turning on the spot: MCL (lineup::localization) on the simulator's
 // world stepped in process (lineup::sim, no DDS), typical odometry noise, people in line at the
-// counter. The robot starts at a known pose, the filter converges standing, then the robot turns
-// on the spot, as the navigator does before and after every leg. The filter starts from the
-// component's default spread (0.6 m, 25 degrees), so it may need the first few updates of the
-// turn to be localized; from then on the flag must stay true and the pose close to the truth at
-// every sample (10 Hz).
+// counter. The filter is told the robot's true start pose with the component's default spread
+// (0.6 m, 25 degrees); after 1 s standing the robot turns twice on the spot, as the navigator
+// turns before and after its legs. The filter may need the first updates of the turn to be
+// localized; from then on the flag must stay true and the pose close to the truth at every
+// 10 Hz sample.
 #include <catch2/catch.hpp>
 
 #include <cmath>
