@@ -26,12 +26,14 @@
 #include "lineup/localizer/mcl.hpp"
 #include "lineup/sim/scenario.hpp"
 #include "lineup/sim/world.hpp"
+#include "percentile.hpp"
 #include "sim_scans.hpp"
 #include "waypoint_driver.hpp"
 
 namespace geom = lineup::geom;
 namespace loc = lineup::localizer;
 namespace sim = lineup::sim;
+using lineup::bench::percentile;
 
 namespace {
 
@@ -136,11 +138,6 @@ RunResult run_once(const sim::Scenario& base, std::uint64_t seed, int particles,
   return out;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)))];
-}
 
 }  // namespace
 

@@ -4,7 +4,7 @@
 # (--quick: one short leg), never timing.
 add_executable(lineup_bench_navigation bench_navigation.cpp)
 target_link_libraries(lineup_bench_navigation PRIVATE lineup::navigation lineup::localization lineup::sim CLI11::CLI11)
-target_include_directories(lineup_bench_navigation PRIVATE ${PROJECT_SOURCE_DIR}/test/localization)
+target_include_directories(lineup_bench_navigation PRIVATE ${PROJECT_SOURCE_DIR}/test/localization ${PROJECT_SOURCE_DIR}/test/bench)
 target_compile_definitions(lineup_bench_navigation PRIVATE
   LINEUP_BENCH_SCENARIO="${PROJECT_SOURCE_DIR}/test/navigation/scenarios/nav_seed1.yaml")
 lineup_set_warnings(lineup_bench_navigation)

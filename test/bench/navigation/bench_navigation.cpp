@@ -26,10 +26,12 @@
 #include <string>
 #include <vector>
 
+#include "percentile.hpp"
 #include "sim_scans.hpp"
 
 namespace nav = lineup::nav;
 namespace sim = lineup::sim;
+using lineup::bench::percentile;
 namespace geom = lineup::geom;
 namespace loc = lineup::localizer;
 
@@ -54,7 +56,9 @@ struct RunResult {
   std::size_t pose_err_n = 0;
   std::size_t not_localized_n = 0;  // samples not localized after the first localized one
   double localized_after_s = -1.0;  // the first localized estimate, s after the start
+  std::vector<double> tick_ms;       // wall time of each navigator tick (control, and replanning)
 };
+
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -140,7 +144,10 @@ RunResult run(sim::Scenario scenario, const std::vector<Leg>& legs, double offse
     while (navigator.active() && !world.time_up()) {
       sense();
       const geom::Pose2 X = pose();
+      const auto t_tick = std::chrono::steady_clock::now();
       const nav::Command c = navigator.tick(X, world.time_s(), world.bump_bits() != 0);
+      result.tick_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_tick).count());
       world.command_velocity(c.v_mps, c.omega_radps);
       for (int k = 0; k < steps_per_tick; ++k) {
         world.step();
@@ -228,6 +235,7 @@ int main(int argc, char** argv) {
   std::vector<double> ratios;
   double err_sq = 0.0, head_sq = 0.0, err_max = 0.0, head_max = 0.0;
   std::size_t err_n = 0, not_localized_n = 0;
+  std::vector<double> tick_ms;
   for (int k = 0; k < runs; ++k) {
     sim::Scenario s = base;
     s.seed = seed + static_cast<std::uint64_t>(k);
@@ -257,6 +265,7 @@ int main(int argc, char** argv) {
     head_max = std::max(head_max, r.head_err_max_rad);
     err_n += r.pose_err_n;
     not_localized_n += r.not_localized_n;
+    tick_ms.insert(tick_ms.end(), r.tick_ms.begin(), r.tick_ms.end());
   }
   const double mean_ratio = ratios.empty() ? 0.0 : std::accumulate(ratios.begin(), ratios.end(), 0.0) / ratios.size();
   const double max_ratio = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
@@ -267,5 +276,9 @@ int main(int argc, char** argv) {
   std::printf("localisation error vs ground truth while driving (10 Hz): RMS %.3f m, max %.3f m; heading RMS %.2f deg, "
               "max %.2f deg; once localized, not localized in %zu of %zu samples\n",
               std::sqrt(err_sq / n), err_max, std::sqrt(head_sq / n) / kDeg, head_max / kDeg, not_localized_n, err_n);
+  std::printf("navigator tick (control, and the replanning due in it) wall time: %zu ticks, median %.2f ms, p99 %.2f ms, "
+              "max %.1f ms (this machine, as loaded as it is)\n",
+              tick_ms.size(), percentile(tick_ms, 0.5), percentile(tick_ms, 0.99),
+              tick_ms.empty() ? 0.0 : *std::max_element(tick_ms.begin(), tick_ms.end()));
   return successes == runs ? 0 : 2;
 }
