@@ -12,6 +12,7 @@
 #include <lineup/topics.hpp>
 
 #include <chrono>
+#include <iterator>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -56,7 +57,7 @@ struct Watch {
   int bumps = 0;
   bool have_pose = false;
   double truth_t_s = 0.0;
-  // nav/pose against sim/ground_truth at equal stamps, once the localizer first said localized.
+  // nav/pose against sim/ground_truth (nearest stamp), once the localizer first said localized.
   std::map<std::uint64_t, lineup::geom::Pose2> truth_by_stamp;
   bool localized_once = false;
   int pose_samples = 0, not_localized = 0;
@@ -89,8 +90,16 @@ struct Rig {
     std::lock_guard<std::mutex> lock(w.m);
     w.have_pose = true;
     w.localized_once = w.localized_once || e.localized() == 1;
-    const auto it = w.truth_by_stamp.find(e.header().stamp_ns());
-    if (!w.localized_once || it == w.truth_by_stamp.end()) return;
+    // The ground truth nearest in time, within one simulator step (10 ms: < 2 mm and < 0.5 deg
+    // of motion at the navigator's speed limits); the reader may miss samples under load.
+    const std::uint64_t stamp = e.header().stamp_ns();
+    const auto gap = [stamp](std::uint64_t t_ns) { return t_ns > stamp ? t_ns - stamp : stamp - t_ns; };
+    auto it = w.truth_by_stamp.lower_bound(stamp);
+    if (it != w.truth_by_stamp.begin() &&
+        (it == w.truth_by_stamp.end() || gap(std::prev(it)->first) < gap(it->first))) {
+      it = std::prev(it);
+    }
+    if (!w.localized_once || it == w.truth_by_stamp.end() || gap(it->first) > 10'000'000) return;
     const auto& t = it->second;
     const double err = std::hypot(e.pose().x_m() - t.x_m, e.pose().y_m() - t.y_m);
     ++w.pose_samples;
@@ -222,7 +231,9 @@ TEST_CASE("navigation in the simulator on the localizer: lab -> corridor -> foye
     CHECK(failure == "");
     CHECK(times.size() == 3);
     for (double t : times) CHECK(t > 0.0);
-    CHECK(loc.samples > 150);  // nav/pose samples with a ground truth of the same stamp (~1 in 10)
+    // nav/pose samples with a ground truth within 10 ms: 200-260 seen, 119 on a very busy machine
+    // (the observer drops samples of both under load).
+    CHECK(loc.samples > 50);
     CHECK(loc.rms_m < 0.10);
     CHECK(loc.max_m < 0.25);
     CHECK(loc.max_head_deg < 6.0);
