@@ -231,8 +231,8 @@ TEST_CASE("navigation in the simulator on the localizer: lab -> corridor -> foye
     CHECK(failure == "");
     CHECK(times.size() == 3);
     for (double t : times) CHECK(t > 0.0);
-    // nav/pose samples with a ground truth within 10 ms: 200-260 seen, 119 on a very busy machine
-    // (the observer drops samples of both under load).
+    // nav/pose samples with a ground truth within 10 ms: 200-250 seen (equal stamps: 119 once, on a
+    // busy machine); the observer drops samples of both topics under load.
     CHECK(loc.samples > 50);
     CHECK(loc.rms_m < 0.10);
     CHECK(loc.max_m < 0.25);
