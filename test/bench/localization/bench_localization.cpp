@@ -20,46 +20,24 @@
 #include <cstdio>
 #include <ctime>
 #include <numbers>
-#include <random>
 #include <vector>
 
 #include "lineup/geom/geometry.hpp"
 #include "lineup/localizer/mcl.hpp"
 #include "lineup/sim/scenario.hpp"
 #include "lineup/sim/world.hpp"
+#include "percentile.hpp"
+#include "sim_scans.hpp"
 #include "waypoint_driver.hpp"
 
 namespace geom = lineup::geom;
 namespace loc = lineup::localizer;
 namespace sim = lineup::sim;
+using lineup::bench::percentile;
 
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-loc::RangeScan sonar_scan(const sim::SonarParams& p, const sim::RangeScan& r) {
-  loc::RangeScan s;
-  s.beam_width_rad = p.beam_width_rad;
-  s.range_min_m = p.min_range_m;
-  s.range_max_m = p.max_range_m;
-  const auto geometry = sim::sonar_geometry(p);
-  for (std::size_t i = 0; i < r.ranges_m.size() && i < geometry.size(); ++i) {
-    const double range = std::isnan(r.ranges_m[i]) ? std::numeric_limits<double>::infinity() : r.ranges_m[i];
-    s.beams.push_back({geom::position(geometry[i]), geometry[i].theta_rad, range});
-  }
-  return s;
-}
-
-loc::RangeScan laser_scan(const sim::LaserParams& p, const sim::RangeScan& r) {
-  loc::RangeScan s;
-  s.range_min_m = p.min_range_m;
-  s.range_max_m = p.max_range_m;
-  for (std::size_t i = 0; i < r.ranges_m.size(); ++i) {
-    const double range = std::isnan(r.ranges_m[i]) ? std::numeric_limits<double>::infinity() : r.ranges_m[i];
-    s.beams.push_back({p.mount_R, sim::laser_ray_bearing_rad(p, static_cast<int>(i)), range});
-  }
-  return s;
-}
 
 struct RunResult {
   double converge_s = -1.0;  // < 0: never within bounds to the end
@@ -86,13 +64,8 @@ RunResult run_once(const sim::Scenario& base, std::uint64_t seed, int particles,
   sc.time_limit_s = max_sim_s + 10.0;
   sim::World world(sc);
 
-  std::mt19937_64 rng(seed * 7919 + 1);
-  std::uniform_real_distribution<double> dir(-std::numbers::pi, std::numbers::pi);
-  const double a = dir(rng);
-  const double sign = dir(rng) > 0.0 ? 1.0 : -1.0;
-  const geom::Pose2 truth0 = world.robot_state().pose;
-  const geom::Pose2 told{truth0.x_m + offset_m * std::cos(a), truth0.y_m + offset_m * std::sin(a),
-                         geom::wrap_angle(truth0.theta_rad + sign * offset_deg * kDeg)};
+  const geom::Pose2 told = lineup::test::offset_start(world.robot_state().pose, offset_m, offset_deg * kDeg,
+                                                      seed * 7919 + 1);
 
   loc::MclParams mp;
   mp.particles = particles;
@@ -119,8 +92,8 @@ RunResult run_once(const sim::Scenario& base, std::uint64_t seed, int particles,
     // 10 Hz: sonar and laser at the same instant; the filter updates when it moved enough.
     const geom::Pose2 odom = world.odometry().pose;
     if (mcl.update_due(odom)) {
-      const auto sonar = sonar_scan(world.sonar_params(), world.sense_sonar());
-      const auto laser = laser_scan(world.laser_params(), world.sense_laser());
+      const auto sonar = lineup::test::sonar_scan(world.sonar_params(), world.sense_sonar());
+      const auto laser = lineup::test::laser_scan(world.laser_params(), world.sense_laser());
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = thread_cpu_ms();
       mcl.update(odom, &sonar, &laser);
@@ -165,11 +138,6 @@ RunResult run_once(const sim::Scenario& base, std::uint64_t seed, int particles,
   return out;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)))];
-}
 
 }  // namespace
 
