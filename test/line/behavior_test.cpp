@@ -198,6 +198,54 @@ TEST_CASE("behaviour: a long line: moves down it, looking, until the gap opens",
   }
 }
 
+TEST_CASE("behaviour: people hidden behind the one nearer the camera are not forgotten", "[behavior][occlusion]") {
+  Behavior b(mode(false));
+  b.start(kPos, 0.0);
+  const std::vector<TruePerson> people = straight_line(3, 0.8);  // x = 0, -0.8, -1.6
+  FakeDetector det(exact_detector(), 3);
+  double t = 0.0;
+  // From the side: all three seen, tracked.
+  const Pose2 side{-0.8, -2.0, kPi / 2};
+  for (int i = 0; i < 4; ++i) b.on_people(t += 0.2, side, 0.0, det.detect(people, side, 0.0));
+  REQUIRE(b.tracks().size() == 3u);
+  // From behind, on the line's axis: only the last is seen; the two ahead are hidden behind them.
+  const Pose2 behind{-2.6, 0.0, 0.0};
+  for (int i = 0; i < 8; ++i) {
+    const auto seen = det.detect(people, behind, 0.0);
+    REQUIRE(seen.size() == 1u);
+    b.on_people(t += 0.2, behind, 0.0, seen);
+  }
+  CHECK(b.tracks().size() == 3u);
+  // Someone in plain view who is no longer there is forgotten.
+  const std::vector<TruePerson> two(people.begin(), people.begin() + 2);
+  for (int i = 0; i < 4; ++i) b.on_people(t += 0.2, side, 0.0, det.detect(two, side, 0.0));
+  CHECK(b.tracks().size() == 2u);
+}
+
+TEST_CASE("behaviour: a bystander in the way into the line: goes round them (not in paper mode)",
+          "[behavior][bystander]") {
+  Rig rig = beside_line(mode(false), 2);
+  // Off the line, facing away from it, right on the way from where the robot looks down the line
+  // (1.5 m beside it) into the spot behind the second person.
+  const TruePerson bystander{{-1.6, -0.8, -kPi / 2}, 9};
+  rig.people.push_back(bystander);
+  rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+  double nearest = 10.0;
+  bool detoured = false;
+  REQUIRE(rig.run_until(
+      [&] {
+        nearest = std::min(nearest, norm(position(rig.robot) - position(bystander.pose)));
+        detoured = detoured || std::abs(rig.robot.x_m + 1.6) > 0.5;  // stepped round them
+        return rig.b.state() == State::kInLine;
+      },
+      200.0));
+  CHECK(rig.b.line().members.size() == 2);
+  CHECK(rig.robot.x_m == Approx(-1.65).margin(0.15));
+  CHECK(std::abs(rig.robot.y_m) < 0.15);
+  CHECK(nearest > 0.45);
+  CHECK(detoured);
+}
+
 TEST_CASE("behaviour: a curved line: follows the local direction of the last two", "[behavior][curved]") {
   Rig rig(mode(false), {0.0, -1.5, kPi / 2});
   Vec2 p{0, 0};

@@ -12,6 +12,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kLegRadiusM = 0.07;    // the laser sees legs: their centre is this much further
 constexpr double kTrackGateM = 0.45;    // a detection this close to a track is that person
 constexpr double kMovedM = 0.2;         // a track that shifts this far has moved
+constexpr double kOccluderHalfWidthM = 0.35;  // a person hides what is behind them this far to each side
+constexpr double kOccluderGapM = 0.25;        // ... when nearer the camera by at least this
 constexpr const char* kAskText = "Excuse me, are you in line?";
 
 double clamp_abs(double v, double m) { return std::clamp(v, -m, m); }
@@ -71,6 +73,7 @@ void Behavior::start(const Pose2& point_of_service, double now_s) {
   people_ahead_ = 0;
   committed_ = false;
   counter_M_.reset();
+  blocked_goal_.reset();
   asked_s_.reset();
   front_still_since_s_.reset();
   front_last_M_.reset();
@@ -165,10 +168,27 @@ void Behavior::on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad,
     ++t.hits;
     t.misses = 0;
   }
-  // Tracks in view but not seen: gone (served, walked off) after three misses.
+  // Tracks in view but not seen: gone (served, walked off) after three misses, unless someone
+  // nearer the camera hides them (looking down a line, the people ahead stand behind each other).
+  std::vector<Vec2> seen_M;
+  for (const SeenPerson& s : people) {
+    if (std::isfinite(s.p_R.x_m) && std::isfinite(s.p_R.y_m)) seen_M.push_back(to_world(X_MR, s.p_R));
+  }
+  const Vec2 cam = position(X_MR);
+  auto hidden = [&](const Vec2& p) {
+    const double d = norm(p - cam);
+    const double b = heading(cam, p);
+    for (const Vec2& q : seen_M) {
+      const double dq = norm(q - cam);
+      if (dq >= d - kOccluderGapM || dq < 0.1) continue;
+      if (std::abs(wrap_angle(heading(cam, q) - b)) < std::atan2(kOccluderHalfWidthM, dq)) return true;
+    }
+    return false;
+  };
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     if (matched[i]) continue;
-    if (in_view(position(tracks_[i].person.pose), X_MR, head_pan_rad)) ++tracks_[i].misses;
+    const Vec2 p = position(tracks_[i].person.pose);
+    if (in_view(p, X_MR, head_pan_rad) && !hidden(p)) ++tracks_[i].misses;
   }
   std::erase_if(tracks_, [](const Track& t) { return t.misses >= 3; });
   if (phase_ == Phase::kLook && look_ready_s_ >= 0.0 && stamp_s >= look_ready_s_) ++look_frames_;
@@ -285,6 +305,26 @@ double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m) const {
     }
   }
   return c;
+}
+
+bool Behavior::blocker_off_line(const Pose2& X_MR, Vec2* where_M) const {
+  // The nearest person tracked in the corridor ahead; off the line when none of the people the
+  // robot is joining stands there.
+  const Track* nearest = nullptr;
+  double best = 1.3;
+  for (const Track& t : tracks_) {
+    if (t.hits < 2) continue;
+    const Vec2 p = to_body(X_MR, position(t.person.pose));
+    if (p.x_m <= 0.0 || std::abs(p.y_m) > cfg_.robot_radius_m + 0.35 || p.x_m >= best) continue;
+    best = p.x_m;
+    nearest = &t;
+  }
+  if (!nearest) return false;  // nobody known: maybe someone in line the camera missed
+  if (where_M) *where_M = position(nearest->person.pose);
+  for (const Person& m : view_.members) {
+    if (norm(position(m.pose) - position(nearest->person.pose)) < 0.4) return false;
+  }
+  return true;
 }
 
 double Behavior::clearance_behind_m() const {
@@ -634,8 +674,12 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     } else {
       blocked_since_s_.reset();
     }
+    // Beyond the paper: someone who is not in line (a bystander) blocks the way in: go round them.
+    Vec2 blocker_M;
+    const bool bystander_blocks =
+        !cfg_.paper_mode && state_ == State::kJoining && blocker_off_line(X_MR, &blocker_M);
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 2.0 && !detour &&
-        (state_ == State::kApproaching || state_ == State::kSearching)) {
+        (state_ == State::kApproaching || state_ == State::kSearching || bystander_blocks)) {
       // Someone stands in the way: step round them, on the side with more room.
       blocked_since_s_.reset();
       // Away from the line (never toward the people in it), unless that side is blocked.
@@ -651,14 +695,27 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
       bool go_left = off_l >= off_r;
       if (go_left && left < 1.0 && right > left) go_left = false;
       if (!go_left && right < 1.0 && left > right) go_left = true;
-      const Vec2 w = go_left ? wl : wr;
+      Vec2 w = go_left ? wl : wr;
+      if (bystander_blocks) {
+        // Beside them, outside their personal space (side radius) with the robot's radius.
+        const double clear_m = ps_.radius_m(0.5 * kPi) + cfg_.robot_radius_m + 0.05;
+        w = blocker_M + clear_m * unit(X_MR.theta_rad + (go_left ? 0.5 : -0.5) * kPi);
+      }
       waypoints_.insert(waypoints_.begin(), Pose2{w.x_m, w.y_m, 0.0});
       return d;
     }
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 3.0 && state_ == State::kJoining) {
       blocked_since_s_.reset();
+      const bool again = blocked_goal_ && norm(*blocked_goal_ - position(goal_)) < 0.3;
+      blocked_goal_ = position(goal_);
       if (cfg_.paper_mode) {
         set_state(State::kInLine, "in line (blocked while entering)", now_s);
+      } else if (again) {
+        // Blocked on the way to the same spot after looking again: whoever blocks it stands in
+        // line ahead (the look did not see them, e.g. hidden); follow them as the one in front.
+        moving_up_ = backing_ = false;
+        front_last_M_.reset();
+        set_state(State::kInLine, "in line behind what blocks the way (blocked twice while entering)", now_s);
       } else {
         view_.join_pose.reset();
         begin_look(position(goal_), now_s);

@@ -168,6 +168,8 @@ class Behavior {
   Command drive_to(const Pose2& X_MR, const Pose2& goal, bool final_heading, Command c) const;
   double clearance_ahead_m(const Pose2& X_MR, double within_m) const;
   double clearance_behind_m() const;
+  // The nearest person tracked in the way ahead is not among the people being joined.
+  bool blocker_off_line(const Pose2& X_MR, Vec2* where_M = nullptr) const;
   std::optional<Vec2> front_person_R(const Pose2& X_MR) const;
   bool counter_ahead(const Pose2& X_MR, double* distance_m);
   bool on_counter(const Pose2& X_MR, const Vec2& p_R, double margin_m) const;
@@ -205,6 +207,7 @@ class Behavior {
   std::optional<Vec2> front_last_M_;
   std::optional<std::string> pending_say_;
   std::optional<double> blocked_since_s_;
+  std::optional<Vec2> blocked_goal_;  // the spot the robot was last blocked from while entering
   std::optional<std::pair<Vec2, Vec2>> counter_M_;  // a point of the counter's face and its normal
   mutable bool blocked_ = false;  // the last drive_to stopped for an obstacle
   bool moving_up_ = false;
