@@ -141,9 +141,11 @@ struct Watch {
 };
 
 // The spacing to the one in front by the chain of personal spaces (paper, Section 2), over the
-// time since the last ground truth.
+// time since the last ground truth, while the robot stands in line (not while it enters or moves
+// up: the world counts it in line before it has arrived at its spot).
 void judge_spacing(const Options& opt, const msg::GroundTruth& g, int idx, double dt_s, Watch& w) {
   if (idx <= 0 || dt_s <= 0.0 || dt_s > 1.0) return;
+  if (std::abs(g.robot_twist().vx_mps()) > 0.01 || std::abs(g.robot_twist().omega_radps()) > 0.05) return;
   for (const auto& p : g.people()) {
     if (!p.in_line() || static_cast<int>(p.line_index()) != idx - 1) continue;
     const lineup::line::Pose2 ahead{p.pose().x_m(), p.pose().y_m(), p.pose().theta_rad()};
