@@ -24,3 +24,6 @@ add_subdirectory(sim)
 add_subdirectory(serial)
 add_subdirectory(ptu)
 add_subdirectory(rwi)
+
+# Speech with espeak-ng and cameras through OpenCV (docs/hal/speech_espeak.md, docs/hal/cameras.md).
+add_subdirectory(espeak)
