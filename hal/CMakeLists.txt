@@ -27,3 +27,4 @@ add_subdirectory(rwi)
 
 # Speech with espeak-ng and cameras through OpenCV (docs/hal/speech_espeak.md, docs/hal/cameras.md).
 add_subdirectory(espeak)
+add_subdirectory(camera)

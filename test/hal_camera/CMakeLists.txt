@@ -1,0 +1,8 @@
+# Camera backends (issue 7): pairing, capture threads on fake sources, replay, calibration
+# file and rectification, the v4l2 refusals. No camera needed. Domain 232.
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+lineup_catch_test(lineup_hal_camera_tests 232 pairing_test.cpp capture_test.cpp backends_test.cpp)
+target_link_libraries(lineup_hal_camera_tests PRIVATE lineup_hal_camera_core lineup::hal_camera opencv_core opencv_imgcodecs)
+target_link_options(lineup_hal_camera_tests PRIVATE LINKER:--no-as-needed)
+target_include_directories(lineup_hal_camera_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set_tests_properties(lineup_hal_camera_tests PROPERTIES TIMEOUT 120)
