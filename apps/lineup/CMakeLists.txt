@@ -14,3 +14,6 @@ target_link_libraries(lineup PRIVATE lineup::people_detector_params opencv_core 
 target_sources(lineup PRIVATE errand_commands.cpp)
 target_link_libraries(lineup PRIVATE lineup::errand)
 target_compile_definitions(lineup PRIVATE LINEUP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+# `lineup calibrate` (calibrate_command.cpp): stereo calibration, in lineup_hal_camera_core.
+target_sources(lineup PRIVATE calibrate_command.cpp)
+target_link_libraries(lineup PRIVATE lineup::hal_camera_core)

@@ -24,6 +24,7 @@
 #include <mutex>
 #include <thread>
 
+#include "calibrate_command.hpp"
 #include "detect_command.hpp"
 #include "errand_commands.hpp"
 #include "json_text.hpp"
@@ -290,6 +291,7 @@ int main(int argc, char** argv) {
   hlist->add_option("--wait", host_wait_s, "listening time (s)")->check(CLI::PositiveNumber);
 
   lineup::cli::add_detect_command(app);  // lineup detect (detect_command.cpp)
+  lineup::cli::add_calibrate_command(app);  // lineup calibrate (calibrate_command.cpp)
 
   lineup::cli::add_errand_commands(app, {&common.domain, &common.profile, &common.profiles_file});
   CLI11_PARSE(app, argc, argv);

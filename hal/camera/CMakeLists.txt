@@ -5,7 +5,8 @@
 # the library is loaded.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 
-add_library(lineup_hal_camera_core STATIC src/pairing.cpp src/calibration_file.cpp src/capture.cpp src/replay.cpp)
+add_library(lineup_hal_camera_core STATIC src/pairing.cpp src/calibration_file.cpp src/capture.cpp src/replay.cpp
+                                          src/stereo_calibration.cpp)
 add_library(lineup::hal_camera_core ALIAS lineup_hal_camera_core)
 set_target_properties(lineup_hal_camera_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(lineup_hal_camera_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
