@@ -1,15 +1,17 @@
-# Xavier, the real robot, in one host process (docs/hal/ptu.md, docs/hal/rwi_base.md).
+# Xavier, the real robot, in one host process: every device named (docs/hal/ptu.md,
+# docs/hal/rwi_base.md, docs/hal/speech_espeak.md, docs/hal/cameras.md).
 #   build/apps/lineup_host/lineup_host --config config/robot.yaml
 #
-# STATUS: runnable for the base and the pan-tilt head only. The speech and camera backends for
-# real hardware (espeak-ng, V4L2) do not exist yet: their components are below, commented out,
-# with the backend names they will have; until then the host refuses unknown backend names,
-# so uncommenting them stops the host at start-up. The sonar ring (Denning) and the laser
+# STATUS: the base and the pan-tilt head have been run against their emulators; speech (espeak-ng)
+# and the cameras (V4L2) have been tested without hardware only. Before the first run on the
+# robot: write config/stereo_calibration.yaml with `lineup calibrate` (the stereo camera refuses
+# to start without it) and put the cameras' real device names below. A camera device that does
+# not exist stops the host at start-up, naming it. The sonar ring (Denning) and the laser
 # striper (Nomadic Sensus 500) have no public wire protocol: they are `none` (no readings), so
 # nothing that needs them can run on this robot yet.
 #
 # Serial device names are Xavier-era defaults: check them on the machine (udev names under
-# /dev/serial/by-id are more stable than /dev/ttySN).
+# /dev/serial/by-id are more stable than /dev/ttySN; likewise /dev/v4l/by-id for the cameras).
 host:
   name: xavier
   domain: 0
@@ -45,13 +47,33 @@ components:
       ptu_baud: 9600                # factory default
       ptu_pan_sign: 1               # UNVERIFIED: direction of the unit's positive pan and tilt
       ptu_tilt_sign: 1
-# Not yet available (issue 7, speech and camera parts):
-#  - name: speech
-#    library: speech
-#    parameters: {backend: espeak}              # espeak-ng, to the audio device
-#  - name: stereo
-#    library: stereo_camera
-#    parameters: {backend: v4l2}                # two V4L2 cameras on the head, paired by time stamp
-#  - name: cup
-#    library: cup_camera
-#    parameters: {backend: v4l2}                # the cup-holder camera
+  - name: speech
+    library: speech
+    parameters:
+      backend: espeak               # espeak-ng, in-process (Xavier had a commercial TTS board)
+      espeak_voice: en-us
+      espeak_rate_wpm: 160
+      espeak_output: audio          # the default sound device; `wav` + espeak_wav_dir to record instead
+  - name: stereo
+    library: stereo_camera
+    parameters:
+      backend: v4l2                 # two V4L2 cameras on the head, one thread each, paired by stamp
+      v4l2_left_device: /dev/video0   # UNVERIFIED: use the /dev/v4l/by-id names of the two cameras
+      v4l2_right_device: /dev/video1
+      v4l2_width: 640
+      v4l2_height: 480
+      v4l2_fps: 15
+      exposure_s: 0.01              # manual, the same on both (stereo matching wants equal photometry)
+      gain_db: 0.0
+      max_skew_s: 0.033             # half a frame period at 15 Hz
+      calibration_file: config/stereo_calibration.yaml   # from `lineup calibrate`
+  - name: cup
+    library: cup_camera
+    parameters:
+      backend: v4l2                 # the cup-holder camera, looking down into the holder
+      v4l2_device: /dev/video2      # UNVERIFIED
+      v4l2_width: 320
+      v4l2_height: 240
+      v4l2_fps: 5
+      exposure_s: 0.02
+      gain_db: 0.0

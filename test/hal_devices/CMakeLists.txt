@@ -10,7 +10,10 @@ target_include_directories(lineup_hal_rwi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_D
 set_tests_properties(lineup_hal_rwi_tests PROPERTIES TIMEOUT 120)
 
 lineup_catch_test(lineup_hal_drivers_on_emulators_tests 212 drivers_on_emulators_test.cpp)
-target_link_libraries(lineup_hal_drivers_on_emulators_tests PRIVATE lineup_hal_ptu_emulator lineup_hal_rwi_emulator)
+target_link_libraries(lineup_hal_drivers_on_emulators_tests PRIVATE lineup_hal_ptu_emulator lineup_hal_rwi_emulator
+                      lineup::hal_ptu lineup::hal_rwi lineup::hal_espeak lineup::hal_camera yaml-cpp)
+# The backend libraries register their backends when loaded (the robot.yaml check looks them up).
+target_link_options(lineup_hal_drivers_on_emulators_tests PRIVATE LINKER:--no-as-needed)
 target_include_directories(lineup_hal_drivers_on_emulators_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(lineup_hal_drivers_on_emulators_tests lineup_component_head_driver lineup_component_base_driver)
 set_tests_properties(lineup_hal_drivers_on_emulators_tests PROPERTIES TIMEOUT 120)

@@ -7,7 +7,11 @@
 #include <lineup/topics.hpp>
 
 #include <cmath>
+#include <map>
 #include <mutex>
+
+#include <lineup/hal/registry.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "lineup/hal/ptu/emulator.hpp"
 #include "lineup/hal/rwi/emulator.hpp"
@@ -137,6 +141,9 @@ TEST_CASE("config/robot.yaml starts its base and head when its serial devices ar
   auto config = lineup::load_host_config(LINEUP_TEST_ROBOT_YAML);
   config.domain_id = kDomain + 1;
   config.name = "robot_yaml_test";
+  // Only the serial devices have emulators: the cameras and the sound device are not here.
+  std::erase_if(config.components, [](const auto& c) { return c.name != "base" && c.name != "head"; });
+  REQUIRE(config.components.size() == 2);
   auto replace = [](std::string& text, const std::string& from, const std::string& to) {
     const auto at = text.find(from);
     REQUIRE(at != std::string::npos);
@@ -152,4 +159,46 @@ TEST_CASE("config/robot.yaml starts its base and head when its serial devices ar
   REQUIRE(eventually([&] { return rwi.state().direct_mode && rwi.state().reports_sent > 0; }, 10s));
   REQUIRE(eventually([&] { return ptu.state().terse && !ptu.state().echo; }, 10s));
   host.stop();
+}
+
+// Every component of the real robot's deployment names a backend that exists (none of them
+// `sim`), under each of its backend keys.
+TEST_CASE("config/robot.yaml names a real, registered backend for every device") {
+  namespace hal = lineup::hal;
+  const auto config = lineup::load_host_config(LINEUP_TEST_ROBOT_YAML);
+  std::map<std::string, std::string> libraries;
+  for (const auto& c : config.components) {
+    libraries[c.name] = c.library;
+    const YAML::Node p = YAML::Load(c.parameters_yaml);
+    REQUIRE(p["backend"]);
+    for (const auto& kv : p) {
+      const auto key = kv.first.as<std::string>();
+      if (key != "backend" && !key.ends_with("_backend")) continue;
+      const auto name = kv.second.as<std::string>();
+      INFO(c.name << "." << key << " = " << name);
+      CHECK(name != "sim");
+      bool known = false;
+      if (c.library == "base_driver") {
+        known = key == "backend"           ? hal::Registry<hal::MobileBase>::instance().contains(name)
+                : key == "sonar_backend"   ? hal::Registry<hal::RangeRing>::instance().contains(name)
+                : key == "laser_backend"   ? hal::Registry<hal::LaserStripe>::instance().contains(name)
+                : key == "bumpers_backend" ? hal::Registry<hal::Bumpers>::instance().contains(name)
+                                           : false;
+      } else if (c.library == "head_driver") {
+        known = hal::Registry<hal::PanTilt>::instance().contains(name);
+      } else if (c.library == "speech") {
+        known = hal::Registry<hal::Speech>::instance().contains(name);
+      } else if (c.library == "stereo_camera") {
+        known = hal::Registry<hal::StereoCamera>::instance().contains(name);
+      } else if (c.library == "cup_camera") {
+        known = hal::Registry<hal::Camera>::instance().contains(name);
+      }
+      CHECK(known);
+    }
+  }
+  CHECK(libraries == std::map<std::string, std::string>{{"base", "base_driver"},
+                                                        {"head", "head_driver"},
+                                                        {"speech", "speech"},
+                                                        {"stereo", "stereo_camera"},
+                                                        {"cup", "cup_camera"}});
 }
