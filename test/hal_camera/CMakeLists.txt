@@ -1,5 +1,5 @@
 # Camera backends (issue 7): pairing, capture threads on fake sources, replay, calibration
-# file and rectification, the v4l2 refusals. No camera needed. Domains 232, 233 (no DDS in 233).
+# file and rectification, the v4l2 refusals. No camera needed. Domain 232; 205 and 206 below (no DDS in 206; Fast DDS takes domains 0..232).
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 lineup_catch_test(lineup_hal_camera_tests 232 pairing_test.cpp capture_test.cpp backends_test.cpp)
 target_link_libraries(lineup_hal_camera_tests PRIVATE lineup_hal_camera_core lineup::hal_camera opencv_core opencv_imgcodecs)
@@ -8,7 +8,7 @@ target_include_directories(lineup_hal_camera_tests PRIVATE ${CMAKE_CURRENT_SOURC
 set_tests_properties(lineup_hal_camera_tests PROPERTIES TIMEOUT 120)
 
 # Stereo calibration on synthetic chessboards, and `lineup calibrate`.
-lineup_catch_test(lineup_stereo_calibration_tests 233 stereo_calibration_test.cpp)
+lineup_catch_test(lineup_stereo_calibration_tests 206 stereo_calibration_test.cpp)
 find_package(OpenCV REQUIRED COMPONENTS calib3d imgproc)
 target_link_libraries(lineup_stereo_calibration_tests PRIVATE lineup_hal_camera_core opencv_core opencv_imgcodecs
                                                               opencv_imgproc opencv_calib3d)
@@ -16,3 +16,10 @@ target_include_directories(lineup_stereo_calibration_tests PRIVATE ${CMAKE_CURRE
 target_compile_definitions(lineup_stereo_calibration_tests PRIVATE LINEUP_CLI="$<TARGET_FILE:lineup>")
 add_dependencies(lineup_stereo_calibration_tests lineup)
 set_tests_properties(lineup_stereo_calibration_tests PROPERTIES TIMEOUT 120)
+
+# The camera components on the replay backends in a host (domain 205).
+lineup_catch_test(lineup_camera_replay_tests 205 components_replay_test.cpp)
+target_link_libraries(lineup_camera_replay_tests PRIVATE lineup_hal_camera_core opencv_core opencv_imgcodecs)
+target_include_directories(lineup_camera_replay_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(lineup_camera_replay_tests lineup_component_cup_camera lineup_component_stereo_camera)
+set_tests_properties(lineup_camera_replay_tests PROPERTIES TIMEOUT 60)
