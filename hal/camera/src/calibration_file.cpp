@@ -25,10 +25,14 @@ cv::Mat mat(const std::vector<double>& v, int rows) {
 
 }  // namespace
 
-StereoCalibrationFile load_calibration_file(const std::string& path) {
-  auto fail = [&](const std::string& key, const std::string& why) -> void {
-    throw std::runtime_error(path + (key.empty() ? "" : ": key '" + key + "'") + ": " + why);
-  };
+namespace {
+
+[[noreturn]] void fail_in(const std::string& path, const std::string& key, const std::string& why) {
+  throw std::runtime_error(path + (key.empty() ? "" : ": key '" + key + "'") + ": " + why);
+}
+
+StereoCalibrationFile parse_calibration_file(const std::string& path) {
+  auto fail = [&](const std::string& key, const std::string& why) { fail_in(path, key, why); };
   if (!std::filesystem::is_regular_file(path)) fail("", "no such file");
   cv::FileStorage fs;
   try {
@@ -77,6 +81,16 @@ StereoCalibrationFile load_calibration_file(const std::string& path) {
   if (c.P1[0] <= 0 || c.P1[5] <= 0) fail("P1", "focal lengths must be positive");
   if (c.P2[3] >= 0) fail("P2", "P2[0][3] = -fx * baseline must be negative (right camera along +x of the left)");
   return c;
+}
+
+}  // namespace
+
+StereoCalibrationFile load_calibration_file(const std::string& path) {
+  try {
+    return parse_calibration_file(path);
+  } catch (const cv::Exception& e) {  // OpenCV's own checks of the YAML structure
+    fail_in(path, "", std::string("not a calibration file: ") + e.err);
+  }
 }
 
 void save_calibration_file(const std::string& path, const StereoCalibrationFile& c) {
