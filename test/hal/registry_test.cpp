@@ -1,37 +1,15 @@
 // The backend registry: known names, registration, and the refusal of an unknown backend.
 #include <catch2/catch.hpp>
-#include <lineup/core/context.hpp>
-#include <lineup/core/executor.hpp>
-#include <lineup/core/participant.hpp>
 #include <lineup/hal/registry.hpp>
+
+#include "support/device_context.hpp"
 
 namespace {
 
 constexpr int kDomain = 100;
 
-struct Fixture {
-  lineup::WallClock clock;
-  lineup::Participant participant{[] {
-    lineup::ParticipantOptions o;
-    o.domain_id = kDomain;
-    o.name = "registry_test";
-    return o;
-  }()};
-  lineup::Executor executor{"registry_test", clock};
-  std::unique_ptr<lineup::Context> context;
-  explicit Fixture(const std::string& yaml) {
-    lineup::ContextOptions o;
-    o.name = "base";
-    o.participant = &participant;
-    o.executor = &executor;
-    o.clock = &clock;
-    o.parameters = lineup::Parameters("base", yaml);
-    context = std::make_unique<lineup::Context>(std::move(o));
-  }
-  ~Fixture() {
-    context.reset();
-    executor.stop();
-  }
+struct Fixture : lineup::test::DeviceContext {
+  explicit Fixture(const std::string& yaml) : lineup::test::DeviceContext(kDomain, "base", yaml) {}
 };
 
 class FakePanTilt final : public lineup::hal::PanTilt {
@@ -59,12 +37,12 @@ TEST_CASE("the sim family is built in for every device") {
 
 TEST_CASE("an unknown backend is refused naming the component, the key and the known names") {
   Fixture f("{backend: rwi_b24}");
-  CHECK_THROWS_AS(lineup::hal::open<lineup::hal::MobileBase>(*f.context), lineup::ConfigError);
-  CHECK_THROWS_WITH(lineup::hal::open<lineup::hal::MobileBase>(*f.context),
+  CHECK_THROWS_AS(lineup::hal::open<lineup::hal::MobileBase>(f.context), lineup::ConfigError);
+  CHECK_THROWS_WITH(lineup::hal::open<lineup::hal::MobileBase>(f.context),
                     Catch::Contains("component 'base'") && Catch::Contains("parameter 'backend'") &&
                         Catch::Contains("unknown MobileBase backend 'rwi_b24'") && Catch::Contains("(known: sim)"));
   Fixture g("{camera: v4l2}");
-  CHECK_THROWS_WITH(lineup::hal::open<lineup::hal::Camera>(*g.context, "camera"),
+  CHECK_THROWS_WITH(lineup::hal::open<lineup::hal::Camera>(g.context, "camera"),
                     Catch::Contains("parameter 'camera'") && Catch::Contains("unknown Camera backend 'v4l2'") &&
                         Catch::Contains("(known: sim)"));
 }
@@ -76,9 +54,9 @@ TEST_CASE("a registered backend is created by name, and a name is taken only onc
                   std::logic_error);
   CHECK(r.names() == std::vector<std::string>{"fake_ptu", "sim"});
   Fixture f("{backend: fake_ptu}");
-  auto ptu = lineup::hal::open<lineup::hal::PanTilt>(*f.context);
+  auto ptu = lineup::hal::open<lineup::hal::PanTilt>(f.context);
   REQUIRE(ptu != nullptr);
   CHECK(dynamic_cast<FakePanTilt*>(ptu.get()) != nullptr);
   Fixture g("{backend: nope}");
-  CHECK_THROWS_WITH(lineup::hal::open<lineup::hal::PanTilt>(*g.context), Catch::Contains("(known: fake_ptu, sim)"));
+  CHECK_THROWS_WITH(lineup::hal::open<lineup::hal::PanTilt>(g.context), Catch::Contains("(known: fake_ptu, sim)"));
 }

@@ -27,4 +27,5 @@ set_tests_properties(lineup_camera_replay_tests PROPERTIES TIMEOUT 60)
 # Seeded random inputs for the camera and speech file loaders (no DDS, domain 206).
 lineup_catch_test(lineup_hal_loader_fuzz_tests 206 loaders_fuzz_test.cpp)
 target_link_libraries(lineup_hal_loader_fuzz_tests PRIVATE lineup_hal_camera_core lineup_hal_espeak_core opencv_core opencv_imgcodecs)
+target_include_directories(lineup_hal_loader_fuzz_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set_tests_properties(lineup_hal_loader_fuzz_tests PROPERTIES TIMEOUT 120)

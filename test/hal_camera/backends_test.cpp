@@ -3,9 +3,6 @@
 // file's round trip and refusals, rectification, and the v4l2 backends' refusal of a missing
 // device. There is no camera here: nothing opens a real device.
 #include <catch2/catch.hpp>
-#include <lineup/core/context.hpp>
-#include <lineup/core/executor.hpp>
-#include <lineup/core/participant.hpp>
 #include <lineup/hal/registry.hpp>
 
 #include <opencv2/imgcodecs.hpp>
@@ -16,58 +13,25 @@
 
 #include "lineup/hal/camera/calibration_file.hpp"
 #include "lineup/hal/camera/replay.hpp"
+#include "support/device_context.hpp"
 #include "support/eventually.hpp"
+#include "support/temp_dir.hpp"
+#include "mono_frames.hpp"
 
 namespace fs = std::filesystem;
 namespace hal = lineup::hal;
 using namespace lineup::hal::camera;
 using lineup::test::eventually;
+using lineup::test::frame_of;
+using lineup::test::TempDir;
 using namespace std::chrono_literals;
 
 namespace {
 
 constexpr int kDomain = 232;
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& tag) {
-    path = fs::temp_directory_path() / ("lineup_camera_" + tag + "_" + std::to_string(::getpid()));
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
-
-// A component's Context (wall clock, dispatching executor) with the given parameters.
-class DeviceContext {
- public:
-  explicit DeviceContext(const std::string& params_yaml)
-      : participant_([] {
-          lineup::ParticipantOptions o;
-          o.domain_id = kDomain;
-          o.name = "camera_test";
-          return o;
-        }()),
-        executor_("camera_test", clock_),
-        context([&] {
-          lineup::ContextOptions o;
-          o.name = "cam";
-          o.participant = &participant_;
-          o.executor = &executor_;
-          o.clock = &clock_;
-          o.parameters = lineup::Parameters("cam", params_yaml);
-          return o;
-        }()) {
-    executor_.set_dispatching(true);
-  }
-  ~DeviceContext() { executor_.stop(); }
-
- private:
-  lineup::WallClock clock_;
-  lineup::Participant participant_;
-  lineup::Executor executor_;
-
- public:
-  lineup::Context context;
+struct DeviceContext : lineup::test::DeviceContext {
+  explicit DeviceContext(const std::string& params_yaml) : lineup::test::DeviceContext(kDomain, "cam", params_yaml) {}
 };
 
 cv::Mat pattern(int w, int h, int seed) {
@@ -94,20 +58,11 @@ StereoCalibrationFile ideal(int w, int h, double baseline_m, double shift_px = 0
   return c;
 }
 
-hal::MonoFrame frame_of(const cv::Mat& m) {
-  hal::MonoFrame f;
-  f.width = static_cast<std::uint32_t>(m.cols);
-  f.height = static_cast<std::uint32_t>(m.rows);
-  f.step = f.width;
-  f.data.assign(m.data, m.data + m.total());
-  return f;
-}
-
 }  // namespace
 
 TEST_CASE("the calibration file round-trips and rectification moves the image as P1 says") {
   TempDir dir("calib");
-  const auto path = (dir.path / "stereo.yaml").string();
+  const auto path = (dir.path() / "stereo.yaml").string();
   save_calibration_file(path, ideal(40, 30, 0.12, 5.0));
   const auto c = load_calibration_file(path);
   CHECK(c.image_width == 40);
@@ -131,7 +86,7 @@ TEST_CASE("the calibration file round-trips and rectification moves the image as
 
 TEST_CASE("a bad calibration file is refused naming the file and the key") {
   TempDir dir("badcalib");
-  const auto path = (dir.path / "bad.yaml").string();
+  const auto path = (dir.path() / "bad.yaml").string();
   CHECK_THROWS_WITH(load_calibration_file(path), Catch::Contains(path + ": no such file"));
   auto c = ideal(40, 30, 0.1);
   c.P2[3] = 10.0;  // right camera on the left
@@ -147,16 +102,16 @@ TEST_CASE("a bad calibration file is refused naming the file and the key") {
 
 TEST_CASE("a replay index is checked line by line") {
   TempDir dir("index");
-  cv::imwrite((dir.path / "a.png").string(), pattern(8, 6, 0));
+  cv::imwrite((dir.path() / "a.png").string(), pattern(8, 6, 0));
   auto index = [&](const std::string& text) {
-    std::ofstream(dir.path / "index.csv") << text;
-    return dir.path.string();  // a directory means its index.csv
+    std::ofstream(dir.path() / "index.csv") << text;
+    return dir.path().string();  // a directory means its index.csv
   };
   const auto ok = load_replay_index(index("stamp_ns,image\n# comment\n100,a.png\n200,a.png  # again\n"), 1);
   REQUIRE(ok.size() == 2);
   CHECK(ok[1].stamp == lineup::Nanos(200));
-  CHECK(ok[0].files[0] == (dir.path / "a.png").string());
-  const auto csv = (dir.path / "index.csv").string();
+  CHECK(ok[0].files[0] == (dir.path() / "a.png").string());
+  const auto csv = (dir.path() / "index.csv").string();
   CHECK_THROWS_WITH(load_replay_index(index("100,a.png\n100,a.png\n"), 1), Catch::Contains(csv + ":2: stamp_ns does not increase"));
   CHECK_THROWS_WITH(load_replay_index(index("100,b.png\n"), 1), Catch::Contains(":1: image '") && Catch::Contains("b.png' does not exist"));
   CHECK_THROWS_WITH(load_replay_index(index("100,a.png\n"), 2), Catch::Contains(":1: expected 3 columns (stamp_ns,left,right), found 2"));
@@ -166,15 +121,15 @@ TEST_CASE("a replay index is checked line by line") {
 
 TEST_CASE("the replay Camera plays a sequence in order with its recorded spacing") {
   TempDir dir("mono");
-  std::ofstream idx(dir.path / "index.csv");
+  std::ofstream idx(dir.path() / "index.csv");
   idx << "stamp_ns,image\n";
   for (int i = 0; i < 5; ++i) {
     const auto name = "f" + std::to_string(i) + ".png";
-    cv::imwrite((dir.path / name).string(), pattern(16, 12, i));
+    cv::imwrite((dir.path() / name).string(), pattern(16, 12, i));
     idx << 1000000000 + i * 100000000LL << "," << name << "\n";  // 100 ms apart
   }
   idx.close();
-  DeviceContext dc("{backend: replay, replay_path: '" + dir.path.string() + "', replay_speed: 4.0}");
+  DeviceContext dc("{backend: replay, replay_path: '" + dir.path().string() + "', replay_speed: 4.0}");
   auto cam = hal::open<hal::Camera>(dc.context);
   std::mutex m;
   std::vector<hal::MonoFrame> got;
@@ -201,16 +156,16 @@ TEST_CASE("the replay Camera plays a sequence in order with its recorded spacing
 
 TEST_CASE("the replay StereoCamera plays raw pairs rectified with the calibration file") {
   TempDir dir("stereo");
-  save_calibration_file((dir.path / "stereo.yaml").string(), ideal(40, 30, 0.1));
-  std::ofstream idx(dir.path / "index.csv");
+  save_calibration_file((dir.path() / "stereo.yaml").string(), ideal(40, 30, 0.1));
+  std::ofstream idx(dir.path() / "index.csv");
   for (int i = 0; i < 3; ++i) {
-    cv::imwrite((dir.path / ("l" + std::to_string(i) + ".png")).string(), pattern(40, 30, i));
-    cv::imwrite((dir.path / ("r" + std::to_string(i) + ".png")).string(), pattern(40, 30, i + 3));
+    cv::imwrite((dir.path() / ("l" + std::to_string(i) + ".png")).string(), pattern(40, 30, i));
+    cv::imwrite((dir.path() / ("r" + std::to_string(i) + ".png")).string(), pattern(40, 30, i + 3));
     idx << (i + 1) * 50000000LL << ",l" << i << ".png,r" << i << ".png\n";
   }
   idx.close();
-  DeviceContext dc("{backend: replay, replay_path: '" + (dir.path / "index.csv").string() + "', calibration_file: '" +
-                   (dir.path / "stereo.yaml").string() + "', replay_speed: 2.0}");
+  DeviceContext dc("{backend: replay, replay_path: '" + (dir.path() / "index.csv").string() + "', calibration_file: '" +
+                   (dir.path() / "stereo.yaml").string() + "', replay_speed: 2.0}");
   auto cam = hal::open<hal::StereoCamera>(dc.context);
   CHECK(cam->calibration().baseline_m == Approx(0.1));
   std::mutex m;
@@ -242,7 +197,7 @@ TEST_CASE("the v4l2 backends refuse a missing device, naming the key and the dev
                         Catch::Contains("v4l2_device") && Catch::Contains("'/dev/video_lineup_missing_9' does not exist"));
   }
   TempDir dir("v4l2");
-  const auto calib = (dir.path / "stereo.yaml").string();
+  const auto calib = (dir.path() / "stereo.yaml").string();
   save_calibration_file(calib, ideal(640, 480, 0.1));
   DeviceContext dc("{backend: v4l2, v4l2_left_device: /dev/video_lineup_missing_1, v4l2_right_device: "
                    "/dev/video_lineup_missing_2, calibration_file: '" + calib + "'}");

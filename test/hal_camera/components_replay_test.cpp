@@ -15,6 +15,7 @@
 #include "lineup/hal/camera/calibration_file.hpp"
 #include "support/eventually.hpp"
 #include "support/observer.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using lineup::test::eventually;
@@ -40,8 +41,8 @@ lineup::hal::camera::StereoCalibrationFile identity_calibration(int w, int h) {
 }  // namespace
 
 TEST_CASE("cup_camera and stereo_camera publish replayed sequences") {
-  const auto dir = fs::temp_directory_path() / ("lineup_camera_components_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const lineup::test::TempDir tmp("camera_components");
+  const auto& dir = tmp.path();
   std::ofstream mono(dir / "cup.csv"), stereo(dir / "stereo.csv");
   for (int i = 0; i < 4; ++i) {
     const auto n = std::to_string(i);
@@ -100,5 +101,4 @@ TEST_CASE("cup_camera and stereo_camera publish replayed sequences") {
     CHECK(width == 64);
     if (i > 0) CHECK(stamp > std::get<0>(pairs[i - 1]));  // looping keeps the stamps advancing
   }
-  fs::remove_all(dir);
 }

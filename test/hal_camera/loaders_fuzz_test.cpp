@@ -14,6 +14,7 @@
 #include "lineup/hal/camera/calibration_file.hpp"
 #include "lineup/hal/camera/replay.hpp"
 #include "lineup/hal/espeak/wav.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace lineup::hal::camera;
@@ -39,12 +40,6 @@ std::string mutate(std::string s, const std::string& alphabet) {
   return s;
 }
 
-struct Dir {
-  fs::path path = fs::temp_directory_path() / ("lineup_loader_fuzz_" + std::to_string(::getpid()));
-  Dir() { fs::create_directories(path); }
-  ~Dir() { fs::remove_all(path); }
-};
-
 void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 std::string read(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -67,11 +62,11 @@ int accepted_or_named(const fs::path& path, F&& load) {
 }  // namespace
 
 TEST_CASE("fuzz: replay indexes are loaded or refused naming the file") {
-  Dir dir;
-  cv::imwrite((dir.path / "a.png").string(), cv::Mat(4, 4, CV_8UC1, cv::Scalar(1)));
-  cv::imwrite((dir.path / "b.png").string(), cv::Mat(4, 4, CV_8UC1, cv::Scalar(2)));
+  lineup::test::TempDir dir("loader_fuzz");
+  cv::imwrite((dir.path() / "a.png").string(), cv::Mat(4, 4, CV_8UC1, cv::Scalar(1)));
+  cv::imwrite((dir.path() / "b.png").string(), cv::Mat(4, 4, CV_8UC1, cv::Scalar(2)));
   const std::string good = "stamp_ns,left,right\n# recorded\n100,a.png,b.png\n200,b.png,a.png\n300,a.png,a.png\n";
-  const auto index = dir.path / "index.csv";
+  const auto index = dir.path() / "index.csv";
   int ok = 0;
   for (int i = 0; i < 800; ++i) {
     write(index, mutate(good, "0123456789,#\n\r ab.png-x\t"));
@@ -82,7 +77,7 @@ TEST_CASE("fuzz: replay indexes are loaded or refused naming the file") {
 }
 
 TEST_CASE("fuzz: calibration files are loaded or refused naming the file") {
-  Dir dir;
+  lineup::test::TempDir dir("loader_fuzz");
   StereoCalibrationFile c;
   c.image_width = 64;
   c.image_height = 48;
@@ -92,7 +87,7 @@ TEST_CASE("fuzz: calibration files are loaded or refused naming the file") {
   c.T = {-0.15, 0, 0};
   c.P1 = {80, 0, 32, 0, 0, 80, 24, 0, 0, 0, 1, 0};
   c.P2 = {80, 0, 32, -12, 0, 80, 24, 0, 0, 0, 1, 0};
-  const auto path = dir.path / "calib.yaml";
+  const auto path = dir.path() / "calib.yaml";
   save_calibration_file(path.string(), c);
   const std::string good = read(path);
   int ok = 0;
@@ -109,8 +104,8 @@ TEST_CASE("fuzz: calibration files are loaded or refused naming the file") {
 }
 
 TEST_CASE("fuzz: WAV files are read or refused naming the file") {
-  Dir dir;
-  const auto path = dir.path / "speech.wav";
+  lineup::test::TempDir dir("loader_fuzz");
+  const auto path = dir.path() / "speech.wav";
   lineup::hal::espeak::Wav w;
   w.sample_rate_hz = 22050;
   for (int i = 0; i < 200; ++i) w.samples.push_back(static_cast<std::int16_t>(i * 97));

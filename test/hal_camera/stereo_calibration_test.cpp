@@ -14,9 +14,12 @@
 
 #include "lineup/hal/camera/calibration_file.hpp"
 #include "lineup/hal/camera/stereo_calibration.hpp"
+#include "mono_frames.hpp"
+#include "support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace lineup::hal::camera;
+using lineup::test::frame_of;
 
 namespace {
 
@@ -58,15 +61,6 @@ cv::Mat render(const cv::Mat& tex, const cv::Vec3d& rvec, const cv::Vec3d& tvec)
                       cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(110));
   cv::resize(big, out, cv::Size(kW, kH), 0, 0, cv::INTER_AREA);
   return out;
-}
-
-lineup::hal::MonoFrame frame_of(const cv::Mat& m) {
-  lineup::hal::MonoFrame f;
-  f.width = static_cast<std::uint32_t>(m.cols);
-  f.height = static_cast<std::uint32_t>(m.rows);
-  f.step = f.width;
-  f.data.assign(m.data, m.data + m.total());
-  return f;
 }
 
 // Pairs of the board in front of the left camera at varied tilts and distances; the right
@@ -137,8 +131,8 @@ TEST_CASE("stereo calibration refuses pairs without a board, saying why") {
 }
 
 TEST_CASE("lineup calibrate writes the calibration file the stereo backends load and prints the error") {
-  const auto dir = fs::temp_directory_path() / ("lineup_calibrate_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const lineup::test::TempDir tmp("calibrate");
+  const auto& dir = tmp.path();
   int i = 0;
   for (const auto& [l, r] : board_pairs()) {
     char name[32];
@@ -174,5 +168,4 @@ TEST_CASE("lineup calibrate writes the calibration file the stereo backends load
   while (std::fgets(buf, sizeof buf, p)) text += buf;
   CHECK(::pclose(p) != 0);
   CHECK_THAT(text, Catch::Contains("left and right swapped?"));
-  fs::remove_all(dir);
 }

@@ -13,26 +13,19 @@
 #include "lineup/hal/espeak/synthesizer.hpp"
 #include "lineup/hal/espeak/wav.hpp"
 #include "support/eventually.hpp"
+#include "support/temp_dir.hpp"
 #include "support/observer.hpp"
 
 namespace fs = std::filesystem;
 namespace espeak = lineup::hal::espeak;
 using Kind = lineup::hal::SpeechEvent::Kind;
 using lineup::test::eventually;
+using lineup::test::TempDir;
 using namespace std::chrono_literals;
 
 namespace {
 
 constexpr int kDomain = 230;
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("lineup_espeak_test_" + std::to_string(::getpid()));
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
 
 // Records the events; waits on them with deadlines.
 struct Events {
@@ -73,9 +66,9 @@ espeak::Config wav_config(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("espeak says queued text to WAV files whose speech lasts in proportion to the text") {
-  TempDir dir;
+  TempDir dir("espeak");
   Events ev;
-  espeak::Synthesizer synth(wav_config(dir.path), [&](const auto& e) { ev.add(e); });
+  espeak::Synthesizer synth(wav_config(dir.path()), [&](const auto& e) { ev.add(e); });
   CHECK(synth.sample_rate_hz() == 22050);
   synth.say("Coffee, please.", 1);
   synth.say("Could you please put a cup of coffee in my cup holder? I will pay at the counter, thank you very much.", 2);
@@ -104,23 +97,23 @@ TEST_CASE("espeak says queued text to WAV files whose speech lasts in proportion
 }
 
 TEST_CASE("espeak refuses an unknown voice by name and a missing WAV directory") {
-  TempDir dir;
-  auto c = wav_config(dir.path);
+  TempDir dir("espeak");
+  auto c = wav_config(dir.path());
   c.voice = "xx-no-such-voice";
   REQUIRE_THROWS_WITH(espeak::Synthesizer(c, nullptr), Catch::Contains("unknown voice 'xx-no-such-voice'"));
-  auto d = wav_config(dir.path / "missing");
+  auto d = wav_config(dir.path() / "missing");
   REQUIRE_THROWS_WITH(espeak::Synthesizer(d, nullptr), Catch::Contains("does not exist"));
   // After a refusal the library can start again.
-  espeak::Synthesizer ok(wav_config(dir.path), nullptr);
+  espeak::Synthesizer ok(wav_config(dir.path()), nullptr);
   CHECK(ok.sample_rate_hz() == 22050);
   // One synthesizer per process: the library is global.
-  REQUIRE_THROWS_WITH(espeak::Synthesizer(wav_config(dir.path), nullptr), Catch::Contains("another Synthesizer"));
+  REQUIRE_THROWS_WITH(espeak::Synthesizer(wav_config(dir.path()), nullptr), Catch::Contains("another Synthesizer"));
 }
 
 TEST_CASE("espeak cancel stops the utterance being said and drops the queued ones") {
-  TempDir dir;
+  TempDir dir("espeak");
   Events ev;
-  espeak::Synthesizer synth(wav_config(dir.path), [&](const auto& e) { ev.add(e); });
+  espeak::Synthesizer synth(wav_config(dir.path()), [&](const auto& e) { ev.add(e); });
   std::string long_text;
   for (int i = 0; i < 200; ++i) long_text += "This is sentence number " + std::to_string(i) + " of a very long speech. ";
   synth.say(long_text, 1);
@@ -140,7 +133,7 @@ TEST_CASE("espeak cancel stops the utterance being said and drops the queued one
 }
 
 TEST_CASE("the speech component with backend espeak reports speech/status and writes the WAV") {
-  TempDir dir;
+  TempDir dir("espeak");
   lineup::test::Observer obs(kDomain);
   std::mutex m;
   std::vector<lineup::msg::SpeechStatus> statuses;
@@ -153,7 +146,7 @@ TEST_CASE("the speech component with backend espeak reports speech/status and wr
       "host: {name: espeak_test, domain: " + std::to_string(kDomain) + "}\n"
       "components:\n"
       "  - {name: speech, library: speech, parameters: {backend: espeak, espeak_output: wav, espeak_wav_dir: '" +
-          dir.path.string() + "'}}\n",
+          dir.path().string() + "'}}\n",
       "<test>"));
   host.start();
   REQUIRE(host.status().at(0).state == lineup::ComponentState::kActive);

@@ -7,6 +7,7 @@ add_executable(lineup_sim_tests
   world_test.cpp
 )
 target_link_libraries(lineup_sim_tests PRIVATE lineup_sim lineup_catch_main)
+target_include_directories(lineup_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(lineup_sim_tests PRIVATE LINEUP_SIM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 lineup_set_warnings(lineup_sim_tests)
 add_test(NAME lineup_sim_tests COMMAND lineup_sim_tests)

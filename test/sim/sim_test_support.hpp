@@ -12,6 +12,8 @@
 #include "lineup/sim/scenario.hpp"
 #include "lineup/sim/world.hpp"
 
+#include "support/temp_dir.hpp"
+
 namespace lineup::sim::test {
 
 inline std::filesystem::path config_dir() { return LINEUP_SIM_CONFIG_DIR; }
@@ -19,25 +21,9 @@ inline std::filesystem::path scenario_path(const std::string& name) {
   return config_dir() / "scenarios" / (name + ".yaml");
 }
 
-class TempDir {
+class TempDir : public lineup::test::TempDir {
  public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = std::filesystem::temp_directory_path() /
-            ("lineup_sim_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
+  TempDir() : lineup::test::TempDir("sim_test") {}
 };
 
 inline void write_file(const std::filesystem::path& p, const std::string& text) {

@@ -1,5 +1,7 @@
 #include "lineup/hal/camera/capture.hpp"
 
+#include "mono_mat.hpp"
+
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -21,16 +23,16 @@ std::vector<std::string> mismatches(const std::string& device, const std::vector
   return out;
 }
 
-namespace {
-
 MonoFrame to_mono(const cv::Mat& image) {
   cv::Mat gray;
   if (image.channels() == 3) {
     cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
   } else if (image.channels() == 4) {
     cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
-  } else {
+  } else if (image.channels() == 1) {
     gray = image;
+  } else {
+    throw std::runtime_error("frame has " + std::to_string(image.channels()) + " channels");
   }
   if (gray.depth() != CV_8U) throw std::runtime_error("frame is not 8-bit");
   if (!gray.isContinuous()) gray = gray.clone();
@@ -41,6 +43,8 @@ MonoFrame to_mono(const cv::Mat& image) {
   f.data.assign(gray.data, gray.data + gray.total());
   return f;
 }
+
+namespace {
 
 class V4l2Source final : public FrameSource {
  public:

@@ -1,7 +1,8 @@
 #include "lineup/hal/camera/replay.hpp"
 
+#include "mono_mat.hpp"
+
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <charconv>
 #include <filesystem>
@@ -72,14 +73,8 @@ std::vector<ReplayEntry> load_replay_index(const std::string& path, std::size_t 
 
 MonoFrame read_mono(const std::string& file) {
   const cv::Mat m = cv::imread(file, cv::IMREAD_GRAYSCALE);
-  if (m.empty() || m.depth() != CV_8U) throw std::runtime_error(file + ": not an image cv::imread can read as mono8");
-  const cv::Mat c = m.isContinuous() ? m : m.clone();
-  MonoFrame f;
-  f.width = static_cast<std::uint32_t>(c.cols);
-  f.height = static_cast<std::uint32_t>(c.rows);
-  f.step = f.width;
-  f.data.assign(c.data, c.data + c.total());
-  return f;
+  if (m.empty()) throw std::runtime_error(file + ": not an image cv::imread can read as mono8");
+  return to_mono(m);
 }
 
 ReplayPlayer::ReplayPlayer(std::vector<ReplayEntry> entries, Nanos start_stamp, double speed, bool loop, Sink sink,
