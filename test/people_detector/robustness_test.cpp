@@ -189,17 +189,24 @@ TEST_CASE("people touching in the image", "[robustness]") {
 }
 
 // Two people side by side facing the robot, shoulders touching: their points form one cluster
-// whose chest slice is wider than max_slice_width_m, so nobody is reported. Never wrong, but
-// both are missed: the library does not split merged clusters yet (see the report of issue 4).
-TEST_CASE("KNOWN WEAKNESS: side by side with shoulders touching, both missed",
-          "[robustness][!mayfail]") {
+// with two heads; the detector splits it at the dip of its top profile between the heads
+// (split_min_separation_m, split_min_dip_m) and finds both.
+TEST_CASE("side by side with shoulders touching: both found", "[robustness]") {
   Scene s;
   const std::vector<Person> people{facing_robot(1, 2.5, 0.23, 21), facing_robot(2, 2.5, -0.23, 22)};
   const Outcome o = s.run(people);
   report("shoulders touching", o, people);
-  CHECK(all_near_someone(o, people));  // holds: nothing false
-  CHECK(nearest(o, people[0]) <= 0.12);  // fails today
+  CHECK(all_near_someone(o, people));
+  CHECK(nearest(o, people[0]) <= 0.12);
   CHECK(nearest(o, people[1]) <= 0.12);
+  SECTION("without the split the merged cluster gives nobody") {
+    pd::DetectorConfig c;
+    c.split_min_dip_m = 2.0;  // never split
+    s.detector = pd::PeopleDetector(c);
+    const Outcome merged = s.run(people);
+    report("shoulders touching, no split", merged, people);
+    CHECK(merged.result.people.empty());
+  }
 }
 
 TEST_CASE("very near (< 1 m) and far (> 4 m) people", "[robustness]") {

@@ -347,6 +347,15 @@ void DetectorConfig::validate() const {
   require(cluster_link_m >= cell_m && cluster_link_m <= 10.0 * cell_m, "cluster_link_m",
           "cell_m..10 cell_m");
   require(min_cluster_cells >= 1, "min_cluster_cells", ">= 1");
+  require(head_min_cells >= 1, "head_min_cells", ">= 1");
+  require(std::isfinite(split_min_separation_m) && split_min_separation_m >= cell_m,
+          "split_min_separation_m", ">= cell_m");
+  require(std::isfinite(split_min_dip_m) && split_min_dip_m >= cell_m, "split_min_dip_m",
+          ">= cell_m");
+  require(std::isfinite(head_join_gap_m) && head_join_gap_m >= 0.0 && head_join_gap_m <= 0.5,
+          "head_join_gap_m", "0..0.5 m");
+  require(std::isfinite(head_join_depth_m) && head_join_depth_m >= 0.0 && head_join_depth_m <= 1.0,
+          "head_join_depth_m", "0..1 m");
   require(std::isfinite(min_person_top_m) && std::isfinite(max_person_top_m) &&
               max_person_top_m > min_person_top_m,
           "max_person_top_m", "> min_person_top_m");
@@ -358,6 +367,11 @@ void DetectorConfig::validate() const {
           "slice_half_height_m", ">= 0 m");
   require(min_slice_points >= 3, "min_slice_points", ">= 3");
   require(finite_positive(max_slice_width_m), "max_slice_width_m", "> 0 m");
+  require(finite_positive(max_head_width_m), "max_head_width_m", "> 0 m");
+  require(std::isfinite(head_width_above_neck_m) && head_width_above_neck_m >= 0.0,
+          "head_width_above_neck_m", ">= 0 m");
+  require(finite_positive(max_neck_to_head_width), "max_neck_to_head_width", "> 0");
+  require(finite_positive(max_neck_to_chest_width), "max_neck_to_chest_width", "> 0");
   require(finite_positive(chest_semi_minor_m) && std::isfinite(chest_semi_major_m) &&
               chest_semi_major_m >= chest_semi_minor_m && chest_semi_major_m <= 1.0,
           "chest_semi_major_m", ">= chest_semi_minor_m > 0 and <= 1 m");
@@ -366,6 +380,13 @@ void DetectorConfig::validate() const {
   require(finite_positive(head_radius_m) && head_radius_m <= 0.3, "head_radius_m", "0..0.3 m");
   require(min_head_points >= 1, "min_head_points", ">= 1");
   require(std::isfinite(min_chest_score) && min_chest_score >= 0.0, "min_chest_score", ">= 0");
+  require(std::isfinite(facing_head_band_m) && facing_head_band_m >= 0.0 &&
+              facing_head_band_m <= 0.2,
+          "facing_head_band_m", "0..0.2 m");
+  require(std::isfinite(facing_chest_band_m) && facing_chest_band_m >= 0.0 &&
+              facing_chest_band_m <= 0.3,
+          "facing_chest_band_m", "0..0.3 m");
+  require(finite_positive(facing_full_offset_m), "facing_full_offset_m", "> 0 m");
   require(top_margin_px >= 0 && top_margin_px <= 1000, "top_margin_px", "0..1000 px");
 }
 
@@ -390,6 +411,7 @@ struct PeopleDetector::Impl {
   std::vector<int> parent, phase1, size, label, root_cluster;
   std::vector<int> block_label;            // clustering: the component a block sees, -2 several
   std::vector<std::uint8_t> block_check;   // clustering: 1 = far links needed in this block
+  std::vector<int> col_top;                // per cluster and column: the highest row, -1 none
   struct Row {
     int min_ix = std::numeric_limits<int>::max();
     int max_ix = -1;
@@ -780,6 +802,89 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   // Sizes, then cluster indices for the big ones.
   for_filled([&](int i, int, int) { size[static_cast<std::size_t>(i)] = 0; });
   for_filled([&](int i, int, int) { ++size[static_cast<std::size_t>(find_root(parent, i))]; });
+  // Heads resting on a body. Seen from the side, the shoulder and the arm are 10-20 cm nearer
+  // the camera than the neck and the head, so the head and neck make a cluster of their own,
+  // too small to be kept. A cluster of at least head_min_cells whose lowest row lies within
+  // head_join_gap_m of the top row of a kept cluster, above the top row's extent and within
+  // head_join_depth_m of its depth, is joined to it.
+  if (c.head_min_cells < c.min_cluster_cells) {
+    struct Blob {
+      int root = -1;
+      int lo_ix = std::numeric_limits<int>::max(), hi_ix = -1;
+      int lo_ih = std::numeric_limits<int>::max(), hi_ih = -1;
+      // The end rows (lowest for a head, highest for a body): extent and depth sum.
+      int end_lo_ix = std::numeric_limits<int>::max(), end_hi_ix = -1;
+      double end_depth = 0.0;
+      int end_count = 0;
+      bool big = false;
+    };
+    std::vector<Blob> blobs;
+    for_filled([&](int i, int, int) {
+      const auto iu = static_cast<std::size_t>(i);
+      if (parent[iu] == i && size[iu] >= c.head_min_cells) {
+        root_cluster[iu] = static_cast<int>(blobs.size());
+        Blob b;
+        b.root = i;
+        b.big = size[iu] >= c.min_cluster_cells;
+        blobs.push_back(b);
+      } else if (parent[iu] == i) {
+        root_cluster[iu] = -1;
+      }
+    });
+    bool any_small = false, any_big = false;
+    for (const Blob& b : blobs) (b.big ? any_big : any_small) = true;
+    if (any_small && any_big) {
+      auto blob_of = [&](int i) {
+        return root_cluster[static_cast<std::size_t>(find_root(parent, i))];
+      };
+      for_filled([&](int i, int ix, int ih) {
+        const int bi = blob_of(i);
+        if (bi < 0) return;
+        Blob& b = blobs[static_cast<std::size_t>(bi)];
+        b.lo_ix = std::min(b.lo_ix, ix);
+        b.hi_ix = std::max(b.hi_ix, ix);
+        b.lo_ih = std::min(b.lo_ih, ih);
+        b.hi_ih = std::max(b.hi_ih, ih);
+      });
+      const int end_rows = std::max(1, static_cast<int>(std::lround(0.03 / cell)));
+      for_filled([&](int i, int ix, int ih) {
+        const int bi = blob_of(i);
+        if (bi < 0) return;
+        Blob& b = blobs[static_cast<std::size_t>(bi)];
+        if (b.big ? ih > b.hi_ih - end_rows : ih < b.lo_ih + end_rows) {
+          b.end_lo_ix = std::min(b.end_lo_ix, ix);
+          b.end_hi_ix = std::max(b.end_hi_ix, ix);
+          b.end_depth += map[static_cast<std::size_t>(i)];
+          ++b.end_count;
+        }
+      });
+      const int gap_rows = static_cast<int>(std::lround(c.head_join_gap_m / cell));
+      for (Blob& h : blobs) {
+        if (h.big) continue;
+        const double h_depth = h.end_depth / std::max(1, h.end_count);
+        const int h_mid = (h.end_lo_ix + h.end_hi_ix) / 2;
+        int best_b = -1;
+        double best_dz = c.head_join_depth_m;
+        for (std::size_t bi = 0; bi < blobs.size(); ++bi) {
+          const Blob& b = blobs[bi];
+          if (!b.big || h.hi_ih <= b.hi_ih || std::abs(h.lo_ih - b.hi_ih) > gap_rows) continue;
+          if (h_mid < b.end_lo_ix || h_mid > b.end_hi_ix) continue;
+          const double dz = std::abs(h_depth - b.end_depth / std::max(1, b.end_count));
+          if (dz <= best_dz) {
+            best_dz = dz;
+            best_b = static_cast<int>(bi);
+          }
+        }
+        if (best_b < 0) continue;
+        const int rb = find_root(parent, blobs[static_cast<std::size_t>(best_b)].root);
+        const int rh = find_root(parent, h.root);
+        const int lo = std::min(rb, rh), hi = std::max(rb, rh);
+        parent[static_cast<std::size_t>(hi)] = lo;
+        size[static_cast<std::size_t>(lo)] = size[static_cast<std::size_t>(rb)] +
+                                             size[static_cast<std::size_t>(rh)];
+      }
+    }
+  }
   int n_clusters = 0;
   for_filled([&](int i, int, int) {
     if (parent[static_cast<std::size_t>(i)] == i) {
@@ -787,11 +892,66 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
           size[static_cast<std::size_t>(i)] >= c.min_cluster_cells ? n_clusters++ : -1;
     }
   });
+  // Two people side by side, touching: one cluster with two heads. The cluster's top profile
+  // (its highest row per column) has a peak per head; two peaks at least
+  // split_min_separation_m apart, both higher than min_person_top_m, with the profile between
+  // them dipping at least split_min_dip_m below the lower one, are split at the lowest column
+  // between them (each part then goes through the person checks alone).
+  const auto nxs = static_cast<std::size_t>(nx);
+  col_top.assign(static_cast<std::size_t>(n_clusters) * nxs, -1);
+  for_filled([&](int i, int ix, int ih) {
+    const int k = root_cluster[static_cast<std::size_t>(find_root(parent, i))];
+    if (k < 0) return;
+    int& ct_ = col_top[static_cast<std::size_t>(k) * nxs + static_cast<std::size_t>(ix)];
+    ct_ = std::max(ct_, ih);
+  });
+  const int n_whole = n_clusters;
+  std::vector<std::vector<int>> splits(static_cast<std::size_t>(n_whole));
+  std::vector<int> first_part(static_cast<std::size_t>(n_whole), -1);
+  {
+    const int sep = std::max(1, static_cast<int>(std::lround(c.split_min_separation_m / cell)));
+    const int dip = std::max(1, static_cast<int>(std::lround(c.split_min_dip_m / cell)));
+    const double min_top_rows = (c.min_person_top_m - c.min_height_m) / cell;
+    std::vector<int> peaks;
+    for (int k = 0; k < n_whole; ++k) {
+      const int* prof = col_top.data() + static_cast<std::size_t>(k) * nxs;
+      peaks.clear();
+      for (int ix = 0; ix < nx; ++ix) {
+        const int v = prof[ix];
+        if (v < min_top_rows) continue;
+        // A peak: the highest column within sep / 2 (the first of a plateau).
+        bool peak = true;
+        for (int j = std::max(0, ix - sep / 2); j <= std::min(nx - 1, ix + sep / 2) && peak; ++j) {
+          peak = prof[j] < v || (prof[j] == v && j >= ix);
+        }
+        if (peak) peaks.push_back(ix);
+      }
+      for (std::size_t p = 0; p + 1 < peaks.size(); ++p) {
+        const int a = peaks[p], b = peaks[p + 1];
+        if (b - a < sep) continue;
+        int low = a;
+        for (int ix = a; ix <= b; ++ix) {
+          if (prof[ix] < prof[low]) low = ix;
+        }
+        if (std::min(prof[a], prof[b]) - prof[low] >= dip) splits[static_cast<std::size_t>(k)].push_back(low);
+      }
+      if (!splits[static_cast<std::size_t>(k)].empty()) {
+        first_part[static_cast<std::size_t>(k)] = n_clusters;
+        n_clusters += static_cast<int>(splits[static_cast<std::size_t>(k)].size());
+      }
+    }
+  }
+  auto part_of = [&](int k, int ix) {
+    if (k < 0 || first_part[static_cast<std::size_t>(k)] < 0) return k;
+    const auto& sp = splits[static_cast<std::size_t>(k)];
+    const int part = static_cast<int>(std::upper_bound(sp.begin(), sp.end(), ix - 1) - sp.begin());
+    return part == 0 ? k : first_part[static_cast<std::size_t>(k)] + part - 1;
+  };
   // Per cluster and row: extent and count.
   rows.assign(static_cast<std::size_t>(n_clusters) * nhs, Row{});
   std::vector<int> cells_of(static_cast<std::size_t>(n_clusters), 0);
   for_filled([&](int i, int ix, int ih) {
-    const int k = root_cluster[static_cast<std::size_t>(find_root(parent, i))];
+    const int k = part_of(root_cluster[static_cast<std::size_t>(find_root(parent, i))], ix);
     label[static_cast<std::size_t>(i)] = k;
     if (k < 0) return;
     Row& r = rows[static_cast<std::size_t>(k) * nhs + static_cast<std::size_t>(ih)];
@@ -825,6 +985,27 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       }
     }
     return pts;
+  };
+  // The midpoint of the cluster's outermost cells, averaged over the rows within band_m of a
+  // level: the centre of a round body part seen from one side (its silhouette points are
+  // where the line of sight grazes it), independent of its size.
+  auto silhouette_mid = [&](int k, double level_h, double band_m, double& mx, double& mz) {
+    const int ih0 = std::max(0, static_cast<int>(std::floor((level_h - band_m - c.min_height_m) / cell)));
+    const int ih1 = std::min(nh - 1, static_cast<int>(std::floor((level_h + band_m - c.min_height_m) / cell)));
+    double sx = 0.0, sz = 0.0;
+    int n = 0;
+    for (int ih = ih0; ih <= ih1; ++ih) {
+      const Row& r = row_of(k, ih);
+      if (r.count < 2) continue;
+      sx += 0.5 * (x_of(r.min_ix) + x_of(r.max_ix));
+      sz += 0.5 * (static_cast<double>(map[static_cast<std::size_t>(idx(r.min_ix, ih))]) +
+                   static_cast<double>(map[static_cast<std::size_t>(idx(r.max_ix, ih))]));
+      ++n;
+    }
+    if (n == 0) return false;
+    mx = sx / n;
+    mz = sz / n;
+    return true;
   };
   for (int k = 0; k < n_clusters; ++k) {
     t = Clock::now();
@@ -877,6 +1058,24 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       sx1 = std::max(sx1, p.x);
     }
     if (sx1 - sx0 > c.max_slice_width_m) continue;
+    // Body shape: a head no wider than max_head_width_m on a neck clearly narrower than the
+    // head and the chest. Furniture and walls of person height are as wide at the "neck" as
+    // above and below it. Widths are row extents (the neck: the 3-row mean found above).
+    const double chest_w = (sx1 - sx0) + cell;
+    const double neck_w = best_w * cell;
+    if (neck_w > c.max_neck_to_chest_width * chest_w) continue;
+    if (static_cast<int>(head_pts.size()) >= c.min_head_points) {
+      // The head's width: the narrowest row from head_width_above_neck_m above the neck up to
+      // the nose level (below a hat's brim).
+      double head_w = std::numeric_limits<double>::infinity();
+      const int nose = static_cast<int>(std::floor((nose_h - c.min_height_m) / cell));
+      const int from = std::min(nose, neck + static_cast<int>(std::lround(c.head_width_above_neck_m / cell)));
+      for (int ih = from; ih <= nose; ++ih) head_w = std::min(head_w, width(ih) * cell);
+      if (std::isfinite(head_w) &&
+          (head_w > c.max_head_width_m || neck_w > c.max_neck_to_head_width * head_w)) {
+        continue;
+      }
+    }
 
     t = Clock::now();
     const HoughFit chest = hough_fit(chest_pts, chest_model, hough);
@@ -904,13 +1103,22 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     double fz = std::cos(chest.angle_rad);
     if (head.ok) {
       det.head = {true, head.x, head.z, c.head_radius_m, head.score};
-      const double along = (head.x - chest.x) * fx + (head.z - chest.z) * fz;
+      // Two estimates of the head's offset from the chest along the minor axis: the Hough
+      // centres (biased by chests deeper or shallower than chest_semi_minor_m) and the
+      // silhouette midpoints (size-free, noisier at the edges). Their sum picks the sign; the
+      // confidence is full at facing_full_offset_m and halved when the two disagree.
+      const double along_hough = (head.x - chest.x) * fx + (head.z - chest.z) * fz;
+      double hmx = 0.0, hmz = 0.0, cmx = 0.0, cmz = 0.0;
+      const bool sil = silhouette_mid(k, nose_h, c.facing_head_band_m, hmx, hmz) &&
+                       silhouette_mid(k, chest_h, c.facing_chest_band_m, cmx, cmz);
+      const double along_sil = sil ? (hmx - cmx) * fx + (hmz - cmz) * fz : along_hough;
+      const double along = along_hough + along_sil;
       if (along < 0.0) {
         fx = -fx;
         fz = -fz;
       }
-      // Full confidence at an offset of 3 cm (the head juts ~3 cm forward).
-      det.facing_confidence = std::clamp(std::abs(along) / 0.03, 0.0, 1.0);
+      det.facing_confidence = std::clamp(std::abs(along) / c.facing_full_offset_m, 0.0, 1.0);
+      if (along_hough * along_sil < 0.0) det.facing_confidence *= 0.5;
       // Front: the facing direction points towards the camera (at the origin).
       det.facing = (fx * -chest.x + fz * -chest.z) > 0.0 ? Facing::kFront : Facing::kBack;
     }
@@ -925,9 +1133,16 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
                      det.confidence, det.head.x_m, det.head.z_m}) {
       finite = finite && std::isfinite(v);
     }
-    // Cut off by the top of the image: the top of the person (at the front of the chest
-    // ellipse) projects onto the top rows, so the body levels above are not what they seem.
-    const double top_z = chest.z - c.chest_semi_minor_m;
+    // Cut off by the top of the image: the person's highest cells (at their nearest depth)
+    // project onto the top rows, so the body levels above are not what they seem.
+    double top_z = std::numeric_limits<double>::infinity();
+    {
+      const Row& r = row_of(k, top);
+      for (int ix = r.min_ix; ix <= r.max_ix; ++ix) {
+        const auto i = static_cast<std::size_t>(idx(ix, top));
+        if (map[i] > 0.0f && label[i] == k) top_z = std::min(top_z, static_cast<double>(map[i]));
+      }
+    }
     const double top_y = level.height_m - top_h;  // level frame y (down)
     const double top_y_c = top_y * ct - top_z * st;
     const double top_z_c = top_y * st + top_z * ct;

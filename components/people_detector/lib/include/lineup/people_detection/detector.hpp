@@ -89,6 +89,18 @@ struct DetectorConfig {
   // Clustering.
   double cluster_link_m = 0.05;    // 3-D distance that connects two cells
   int min_cluster_cells = 1500;    // smaller clusters are dropped (a person is ~6000 cells)
+  // A smaller cluster (a head seen from the side: the shoulder is 10-20 cm nearer the camera
+  // than the head) of at least head_min_cells cells whose lowest row lies within
+  // head_join_gap_m of a kept cluster's top row, above its extent, and within head_join_depth_m
+  // of its depth there, is joined to it. head_min_cells >= min_cluster_cells: never.
+  int head_min_cells = 150;
+  double head_join_gap_m = 0.08;
+  double head_join_depth_m = 0.35;
+  // A cluster whose top profile (highest row per column) has two peaks above min_person_top_m
+  // at least split_min_separation_m apart, with a dip of at least split_min_dip_m between
+  // them (two heads: people touching side by side), is split at the dip.
+  double split_min_separation_m = 0.25;
+  double split_min_dip_m = 0.12;
 
   // Body levels.
   double min_person_top_m = 1.20;   // highest point above the floor: lower is not a person
@@ -99,6 +111,14 @@ struct DetectorConfig {
   double slice_half_height_m = 0.015;  // chest and nose slices: rows within this of the level
   int min_slice_points = 12;           // fewer points in the chest slice: no detection
   double max_slice_width_m = 0.9;      // a wider chest slice is not a person
+  // Body shape (against furniture and walls of person height, which are as wide at the "neck"
+  // as above and below it). Widths are the cluster's extents across the rows: the head's
+  // narrowest row from head_width_above_neck_m above the neck to the nose level (below a hat's
+  // brim), the neck (3-row mean), the chest slice.
+  double head_width_above_neck_m = 0.05;
+  double max_head_width_m = 0.35;       // a wider head is not a head
+  double max_neck_to_head_width = 1.0;  // neck width <= this x head width
+  double max_neck_to_chest_width = 0.8;  // neck width <= this x chest slice width
 
   // Hough transform.
   double chest_semi_major_m = 0.28;  // fixed ellipse: half the shoulder width plus the arms
@@ -108,6 +128,12 @@ struct DetectorConfig {
   double head_radius_m = 0.09;
   int min_head_points = 5;           // fewer in the nose slice: head not found, facing unknown
   double min_chest_score = 0.25;     // normalised Hough peak (1 = all points on one rim)
+  // Front and back: the head's offset from the chest along the minor axis, from the Hough
+  // centres plus from the midpoints of the cluster's outermost cells (the silhouette) over the
+  // rows within these of the nose and chest levels.
+  double facing_head_band_m = 0.03;
+  double facing_chest_band_m = 0.05;
+  double facing_full_offset_m = 0.06;  // summed offset of full facing confidence (2 x 3 cm)
 
   // Robustness guards.
   int top_margin_px = 3;  // a person whose top projects this close to the image's top edge (or
