@@ -368,8 +368,8 @@ void DetectorConfig::validate() const {
   require(min_slice_points >= 3, "min_slice_points", ">= 3");
   require(finite_positive(max_slice_width_m), "max_slice_width_m", "> 0 m");
   require(finite_positive(max_head_width_m), "max_head_width_m", "> 0 m");
-  require(std::isfinite(head_width_above_neck_m) && head_width_above_neck_m >= 0.0,
-          "head_width_above_neck_m", ">= 0 m");
+  require(std::isfinite(head_width_below_nose_m) && head_width_below_nose_m >= 0.0,
+          "head_width_below_nose_m", ">= 0 m");
   require(finite_positive(max_neck_to_head_width), "max_neck_to_head_width", "> 0");
   require(finite_positive(max_neck_to_chest_width), "max_neck_to_chest_width", "> 0");
   require(finite_positive(chest_semi_minor_m) && std::isfinite(chest_semi_major_m) &&
@@ -412,6 +412,7 @@ struct PeopleDetector::Impl {
   std::vector<int> block_label;            // clustering: the component a block sees, -2 several
   std::vector<std::uint8_t> block_check;   // clustering: 1 = far links needed in this block
   std::vector<int> col_top;                // per cluster and column: the highest row, -1 none
+  std::vector<float> top_depths;           // body levels: depths of a cluster's top row
   struct Row {
     int min_ix = std::numeric_limits<int>::max();
     int max_ix = -1;
@@ -1065,11 +1066,12 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const double neck_w = best_w * cell;
     if (neck_w > c.max_neck_to_chest_width * chest_w) continue;
     if (static_cast<int>(head_pts.size()) >= c.min_head_points) {
-      // The head's width: the narrowest row from head_width_above_neck_m above the neck up to
-      // the nose level (below a hat's brim).
+      // The head's width: the narrowest row from head_width_below_nose_m below the nose level
+      // up to it (below a hat's brim).
       double head_w = std::numeric_limits<double>::infinity();
       const int nose = static_cast<int>(std::floor((nose_h - c.min_height_m) / cell));
-      const int from = std::min(nose, neck + static_cast<int>(std::lround(c.head_width_above_neck_m / cell)));
+      const int from = std::max(
+          neck + 1, nose - static_cast<int>(std::lround(c.head_width_below_nose_m / cell)));
       for (int ih = from; ih <= nose; ++ih) head_w = std::min(head_w, width(ih) * cell);
       if (std::isfinite(head_w) &&
           (head_w > c.max_head_width_m || neck_w > c.max_neck_to_head_width * head_w)) {
@@ -1133,14 +1135,21 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
                      det.confidence, det.head.x_m, det.head.z_m}) {
       finite = finite && std::isfinite(v);
     }
-    // Cut off by the top of the image: the person's highest cells (at their nearest depth)
-    // project onto the top rows, so the body levels above are not what they seem.
+    // Cut off by the top of the image: the person's highest cells (at their median depth: the
+    // matcher fattens the top edge towards the camera) project onto the top rows, so the body
+    // levels above are not what they seem.
     double top_z = std::numeric_limits<double>::infinity();
     {
+      top_depths.clear();
       const Row& r = row_of(k, top);
       for (int ix = r.min_ix; ix <= r.max_ix; ++ix) {
         const auto i = static_cast<std::size_t>(idx(ix, top));
-        if (map[i] > 0.0f && label[i] == k) top_z = std::min(top_z, static_cast<double>(map[i]));
+        if (map[i] > 0.0f && label[i] == k) top_depths.push_back(map[i]);
+      }
+      if (!top_depths.empty()) {
+        const auto mid = top_depths.begin() + static_cast<std::ptrdiff_t>(top_depths.size() / 2);
+        std::nth_element(top_depths.begin(), mid, top_depths.end());
+        top_z = *mid;
       }
     }
     const double top_y = level.height_m - top_h;  // level frame y (down)

@@ -67,6 +67,17 @@ DetectorConfig detector_config_from(Parameters& p) {
                                             "3-D distance that links two cells into a cluster, m");
   c.min_cluster_cells = p.get_in_range<int>("min_cluster_cells", c.min_cluster_cells, 1, 1000000,
                                             "smaller clusters are dropped, cells");
+  c.head_min_cells = p.get_in_range<int>("head_min_cells", c.head_min_cells, 1, 1000000,
+                                         "smallest cluster joined to the body below it as a head, cells");
+  c.head_join_gap_m = p.get_in_range<double>("head_join_gap_m", c.head_join_gap_m, 0.0, 0.5,
+                                             "head cluster's bottom within this of the body's top, m");
+  c.head_join_depth_m = p.get_in_range<double>("head_join_depth_m", c.head_join_depth_m, 0.0, 1.0,
+                                               "... and within this of its depth there, m");
+  c.split_min_separation_m = p.get_in_range<double>(
+      "split_min_separation_m", c.split_min_separation_m, 0.002, 2.0,
+      "two head peaks of a cluster at least this far apart split it, m");
+  c.split_min_dip_m = p.get_in_range<double>("split_min_dip_m", c.split_min_dip_m, 0.002, 3.0,
+                                             "... when the top profile dips this far between them, m");
   c.min_person_top_m = p.get_in_range<double>("min_person_top_m", c.min_person_top_m, 0.1, 4.0,
                                               "lowest head top of a person, m");
   c.max_person_top_m = p.get_in_range<double>("max_person_top_m", c.max_person_top_m, 0.2, 5.0,
@@ -83,6 +94,17 @@ DetectorConfig detector_config_from(Parameters& p) {
                                            "fewest chest slice points for a detection");
   c.max_slice_width_m = p.get_in_range<double>("max_slice_width_m", c.max_slice_width_m, 0.05,
                                                5.0, "a wider chest slice is not a person, m");
+  c.head_width_below_nose_m = p.get_in_range<double>(
+      "head_width_below_nose_m", c.head_width_below_nose_m, 0.0, 0.5,
+      "head width: the narrowest row this far below the nose level up to it, m");
+  c.max_head_width_m = p.get_in_range<double>("max_head_width_m", c.max_head_width_m, 0.01, 5.0,
+                                              "a wider head is not a head, m");
+  c.max_neck_to_head_width = p.get_in_range<double>(
+      "max_neck_to_head_width", c.max_neck_to_head_width, 0.01, 100.0,
+      "neck width at most this times the head width");
+  c.max_neck_to_chest_width = p.get_in_range<double>(
+      "max_neck_to_chest_width", c.max_neck_to_chest_width, 0.01, 100.0,
+      "neck width at most this times the chest slice width");
   c.chest_semi_major_m = p.get_in_range<double>("chest_semi_major_m", c.chest_semi_major_m, 0.01,
                                                 1.0, "chest ellipse semi-major axis, m");
   c.chest_semi_minor_m = p.get_in_range<double>("chest_semi_minor_m", c.chest_semi_minor_m, 0.01,
@@ -97,6 +119,15 @@ DetectorConfig detector_config_from(Parameters& p) {
                                           "fewest nose slice points for a head fit");
   c.min_chest_score = p.get_in_range<double>("min_chest_score", c.min_chest_score, 0.0, 10.0,
                                              "lowest normalised chest Hough peak");
+  c.facing_head_band_m = p.get_in_range<double>(
+      "facing_head_band_m", c.facing_head_band_m, 0.0, 0.2,
+      "front/back: head silhouette rows within this of the nose level, m");
+  c.facing_chest_band_m = p.get_in_range<double>(
+      "facing_chest_band_m", c.facing_chest_band_m, 0.0, 0.3,
+      "front/back: chest silhouette rows within this of the chest level, m");
+  c.facing_full_offset_m = p.get_in_range<double>(
+      "facing_full_offset_m", c.facing_full_offset_m, 0.001, 1.0,
+      "summed head offset of full facing confidence, m");
   c.top_margin_px = p.get_in_range<int>("top_margin_px", c.top_margin_px, 0, 1000,
                                         "a person whose top is this near the image top is cut off, px");
   try {

@@ -113,9 +113,9 @@ struct DetectorConfig {
   double max_slice_width_m = 0.9;      // a wider chest slice is not a person
   // Body shape (against furniture and walls of person height, which are as wide at the "neck"
   // as above and below it). Widths are the cluster's extents across the rows: the head's
-  // narrowest row from head_width_above_neck_m above the neck to the nose level (below a hat's
+  // narrowest row from head_width_below_nose_m below the nose level up to it (below a hat's
   // brim), the neck (3-row mean), the chest slice.
-  double head_width_above_neck_m = 0.05;
+  double head_width_below_nose_m = 0.03;
   double max_head_width_m = 0.35;       // a wider head is not a head
   double max_neck_to_head_width = 1.0;  // neck width <= this x head width
   double max_neck_to_chest_width = 0.8;  // neck width <= this x chest slice width
