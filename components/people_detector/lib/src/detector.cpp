@@ -1070,9 +1070,9 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       // up to it (below a hat's brim).
       double head_w = std::numeric_limits<double>::infinity();
       const int nose = static_cast<int>(std::floor((nose_h - c.min_height_m) / cell));
-      const int from = std::max(
+      const int head_from = std::max(
           neck + 1, nose - static_cast<int>(std::lround(c.head_width_below_nose_m / cell)));
-      for (int ih = from; ih <= nose; ++ih) head_w = std::min(head_w, width(ih) * cell);
+      for (int ih = head_from; ih <= nose; ++ih) head_w = std::min(head_w, width(ih) * cell);
       if (std::isfinite(head_w) &&
           (head_w > c.max_head_width_m || neck_w > c.max_neck_to_head_width * head_w)) {
         continue;
