@@ -223,6 +223,8 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
   const OrderedLine ordered = order_line(ps_, rules_, people, pos_);
   const bool was_commit_look = look_for_commit_;
   look_for_commit_ = false;
+  was_look_at_end_ = look_at_end_;
+  look_at_end_ = false;
   const std::optional<Pose2> planned = view_.join_pose;
   const bool was_joining = state_ == State::kJoining && planned.has_value();
   view_ = {};
@@ -242,6 +244,20 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
     const double dir = end_direction(people, ordered, pos_);
     view_.direction_rad = dir;
     const Vec2 e = expected_next(ps_, last, dir);
+    const double e_m = norm(e - position(X_MR));
+    const bool looked_there = was_look_at_end_ && norm(look_target_ - e) < 0.25;
+    if (!in_view(e, X_MR, last_pan_) && !cfg_.paper_mode && !looked_there &&
+        e_m >= cfg_.camera_min_range_m + 0.2 && e_m <= cfg_.camera_max_range_m - 0.8) {
+      // Beyond the paper: the place is near enough to see from here; turn the head there first
+      // (the spot beside it may be taken, e.g. by a bystander).
+      begin_look(e, now_s);
+      look_at_end_ = true;
+      set_state(State::kSearching,
+                "looking where the next person would stand: " + std::to_string(ordered.members.size()) +
+                    " in line so far",
+                now_s);
+      return;
+    }
     if (!in_view(e, X_MR, last_pan_)) {
       if (was_joining) ++replans_;  // the line grew while the robot was entering it
       // Move beside the place where the next person would stand, and look there.
@@ -682,6 +698,15 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         (state_ == State::kApproaching || state_ == State::kSearching || bystander_blocks)) {
       // Someone stands in the way: step round them, on the side with more room.
       blocked_since_s_.reset();
+      const double look_m = norm(look_target_ - position(X_MR));
+      if (!cfg_.paper_mode && state_ == State::kSearching && look_m >= cfg_.camera_min_range_m + 0.2 &&
+          look_m <= cfg_.camera_max_range_m - 0.8) {
+        // Beyond the paper: near enough to look from here.
+        begin_look(look_target_, now_s);
+        look_at_end_ = true;
+        detail_ = "the way is blocked: looking from here";
+        return d;
+      }
       // Away from the line (never toward the people in it), unless that side is blocked.
       double left = kInf, right = kInf;
       for (const Vec2& p : ranges_.sonar_R) {

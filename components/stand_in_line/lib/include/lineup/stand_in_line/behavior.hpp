@@ -192,6 +192,8 @@ class Behavior {
   double look_ready_s_ = -1.0;
   int look_frames_ = 0;
   bool look_for_commit_ = false;
+  bool look_at_end_ = false;      // the current look is at where the next person would stand
+  bool was_look_at_end_ = false;  // the look just evaluated was
   bool committed_ = false;  // the final look before entering was done
   std::vector<Track> tracks_;
   LineView view_;
