@@ -286,6 +286,12 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
   goal_ = join;
   goal_final_heading_ = true;
   waypoints_.clear();
+  if (!ordered.empty()) {
+    // Enter from beside the spot, across the line's direction, never diagonally through the line
+    // (after looking from further along, the robot may not stand beside the spot yet).
+    const Vec2 beside = position(join) + cfg_.observe_offset_m * unit(view_.direction_rad + side_ * 0.5 * kPi);
+    if (norm(beside - position(X_MR)) > 0.4) waypoints_.push_back({beside.x_m, beside.y_m, 0.0});
+  }
   phase_ = Phase::kDrive;
   if (cfg_.paper_mode || (was_commit_look && same_plan)) {
     committed_ = true;
