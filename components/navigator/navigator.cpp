@@ -13,6 +13,7 @@
 // | people/detections | in  | msg::People          | sensor  | camera rate            | robot frame; personal-space costs |
 // | nav/cmd_vel       | out | msg::VelocityCommand | command | control_rate_hz (10)   | while a goal runs, one zero after; source NAVIGATOR |
 // | nav/status        | out | msg::NavStatus       | state   | on change, status_rate_hz (2) while active | distance remaining (m), eta (s), reason |
+// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz                   | people_rate_hz (1) while a goal runs, else 0 |
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -92,6 +93,8 @@ class NavigatorComponent final : public lineup::Component {
     use_sonar_ = p.get<bool>("use_sonar", true, "sonar echoes become obstacles");
     use_laser_ = p.get<bool>("use_laser", true, "laser returns become obstacles");
     const double status_hz = p.get_in_range<double>("status_rate_hz", 2.0, 0.1, 50.0, "nav/status rate while active, Hz");
+    people_rate_hz_ = p.get_in_range<double>("people_rate_hz", 1.0, 0.0, 1000.0,
+                                             "stereo pairs asked for while driving (camera/stereo/demand: personal-space costs), Hz");
     try {
       nav_ = std::make_unique<nav::Navigator>(lineup::map::load_map(map_file), cfg);
     } catch (const std::invalid_argument& e) {
@@ -102,6 +105,7 @@ class NavigatorComponent final : public lineup::Component {
 
     cmd_pub_ = ctx.publisher(topics::kNavCmdVel);
     status_pub_ = ctx.publisher(topics::kNavStatus);
+    demand_pub_ = ctx.publisher(topics::kCameraStereoDemand);
     goal_sub_ = ctx.subscribe(topics::kNavGoal, [this](const msg::NavGoal& g) { on_goal(g); });
     pose_sub_ = ctx.subscribe(topics::kNavPose, [this](const msg::PoseEstimate& e) { on_pose(e); });
     odom_sub_ = ctx.subscribe(topics::kBaseOdom, [this](const msg::Odometry& o) { odom_ = pose_of(o.pose()); });
@@ -119,12 +123,14 @@ class NavigatorComponent final : public lineup::Component {
                               [this] {
                                 if (nav_->active()) publish_status();
                               });
+    demand_timer_ = ctx.timer(std::chrono::milliseconds(500), [this] { publish_demand(); });
   }
 
   void on_deactivate() override { send(0.0, 0.0); }
   void on_cleanup() override {
     control_timer_.reset();
     status_timer_.reset();
+    demand_timer_.reset();
     goal_sub_.reset();
     pose_sub_.reset();
     odom_sub_.reset();
@@ -136,6 +142,15 @@ class NavigatorComponent final : public lineup::Component {
   }
 
  private:
+  // People are seen (for their personal-space costs) while a goal runs; the camera may rest else.
+  void publish_demand() {
+    msg::CameraDemand d;
+    lineup::stamp(d.header(), ctx_->now(), demand_seq_++, "base");
+    d.requester("navigator");
+    d.rate_hz(static_cast<float>(nav_->active() ? people_rate_hz_ : 0.0));
+    d.hold_s(2.0f);  // refreshed every 0.5 s
+    demand_pub_.publish(d);
+  }
   double now_s() const { return std::chrono::duration<double>(ctx_->now()).count(); }
 
   // The robot in the map: the last estimate carried on by odometry since.
@@ -332,7 +347,10 @@ class NavigatorComponent final : public lineup::Component {
   lineup::Publisher<msg::VelocityCommand> cmd_pub_;
   lineup::Publisher<msg::NavStatus> status_pub_;
   lineup::Subscription goal_sub_, pose_sub_, odom_sub_, sonar_sub_, laser_sub_, bump_sub_, people_sub_;
-  lineup::Timer control_timer_, status_timer_;
+  lineup::Timer control_timer_, status_timer_, demand_timer_;
+  lineup::Publisher<msg::CameraDemand> demand_pub_;
+  double people_rate_hz_ = 1.0;
+  std::uint64_t demand_seq_ = 0;
 };
 
 }  // namespace nav_component

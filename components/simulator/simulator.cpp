@@ -15,6 +15,7 @@
 // | sim/cup/state    | out | msg::CupState        | state   | 5 Hz, and on change          | the World's cup holder |
 // | sim/camera/stereo | out | msg::StereoFrame    | sensor  | camera_rate_hz (5 Hz; 0 off) | rendered pair, loaned; stamp = time shown |
 // | sim/cup/image    | out | msg::MonoImage       | sensor  | cup_camera_rate_hz (5 Hz)    | cup-holder camera, lighting flicker |
+// | sim/camera/stereo/rate | in | msg::CameraDemand | state | the stereo driver on demand | render every n-th pair (n = camera_rate_hz / rate_hz); 0 = none |
 // | sim/head/state   | in  | msg::PanTiltState    | state   | from the sim PanTilt backend | head pan/tilt for the cameras |
 // | sim/base/cmd     | in  | msg::VelocityCommand | command | from the sim base backend    | m/s, rad/s             |
 // | sim/speech/heard | in  | msg::SpeechRequest   | event   | from the sim speech backend  | what the attendant hears |
@@ -234,6 +235,20 @@ class Simulator final : public lineup::Component {
         head_.pan_rad = h.pan_rad();
         head_.tilt_rad = h.tilt_rad();
       });
+      // A driver on demand asks for fewer pairs (none while nobody needs them); each asked rate
+      // is met by rendering every camera_divider_-th pair of camera_rate_hz.
+      rate_sub_ = ctx.subscribe(topics::kSimCameraStereoRate, [this, camera_hz](const msg::CameraDemand& d) {
+        const double r = d.rate_hz();
+        const std::uint64_t before = camera_divider_;
+        if (!std::isfinite(r) || r < 0.0) {
+          ctx_->log().warn("sim/camera/stereo/rate: rate_hz {} ignored", r);
+          return;
+        }
+        camera_divider_ = r <= 0.0 ? 0 : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::floor(camera_hz / r + 1e-9)));
+        if (camera_divider_ != before)
+          ctx_->log().debug("stereo pairs: {}", camera_divider_ == 0 ? std::string("none asked for")
+                                                                      : fmt::format("{:.2f} Hz", camera_hz / static_cast<double>(camera_divider_)));
+      });
     }
 
     clock_pub_ = ctx.publisher(topics::kClock);
@@ -301,6 +316,7 @@ class Simulator final : public lineup::Component {
     cmd_sub_.reset();
     heard_sub_.reset();
     head_sub_.reset();
+    rate_sub_.reset();
     render_.reset();
     scene_.reset();
     world_.reset();
@@ -334,7 +350,7 @@ class Simulator final : public lineup::Component {
     if (!ctx_->others_quiescent(Nanos(world_->time_ns()))) return;  // the next idle executor polls again
     if (lockstep_clock_sent_) {
       publish_devices(false);
-      if (camera_every_ > 0 && tick_ % camera_every_ == 0) submit_render();
+      if (camera_tick(tick_)) submit_render();
       lockstep_clock_sent_ = false;
     } else {
       if (!advance()) {
@@ -386,7 +402,12 @@ class Simulator final : public lineup::Component {
     if (more) ctx_->post([this] { fast_batch(); });
   }
   // The next step would reach a camera tick while the previous pair is still rendering.
-  bool blocked_by_render() const { return render_busy_ && camera_every_ > 0 && (tick_ + 1) % camera_every_ == 0; }
+  bool blocked_by_render() const { return render_busy_ && camera_tick(tick_ + 1); }
+  // A step at which a pair is rendered: every camera_every_ steps, thinned by the rate the sim
+  // backend of the stereo driver asks for (sim/camera/stereo/rate; camera_divider_ 0 = none).
+  bool camera_tick(std::uint64_t t) const {
+    return camera_every_ > 0 && camera_divider_ > 0 && t % (camera_every_ * camera_divider_) == 0;
+  }
   void submit_render() {
     if (!render_ || render_busy_ || camera_pub_.matched() == 0) return;
     RenderWorker::Job job;
@@ -454,7 +475,7 @@ class Simulator final : public lineup::Component {
   bool one_step() {
     if (!advance()) return false;
     publish_all(false);
-    if (camera_every_ > 0 && tick_ % camera_every_ == 0) submit_render();  // only when someone listens
+    if (camera_tick(tick_)) submit_render();  // only when someone listens
     return true;
   }
   // One world step (false at the time limit), with the device watchdog and the trace.
@@ -695,6 +716,8 @@ class Simulator final : public lineup::Component {
   lineup::Timer timer_;
   // Cameras
   std::uint64_t camera_every_ = 0;  // steps per frame; 0 = off
+  std::uint64_t camera_divider_ = 1;  // render every n-th of those (the driver's rate); 0 = none
+  lineup::Subscription rate_sub_;
   std::uint64_t camera_seq_ = 0, camera_no_loan_ = 0, render_generation_ = 0;
   render::StereoCameraConfig camera_config_;
   std::unique_ptr<render::StaticScene> scene_;

@@ -18,11 +18,13 @@
 // | speech/request    | out | msg::SpeechRequest   | event   | on demand                 | "Excuse me, are you in line?" |
 // | line/status       | out | msg::LineStatus      | state   | on change and 2 Hz        | LINE_STATE_*, people_ahead, detail |
 // | line/estimate     | out | msg::LineEstimate    | state   | 2 Hz while a task runs    | frame "map": members, end of line, direction |
+// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz                      | camera_rate_hz while finding, joining, in line; else 0 |
 //
 // Parameters (docs/components/stand_in_line.md): paper_mode (false), personal_space_file
 // ("personal_space.yaml", relative to config/), max_speed_mps (0.20), max_omega_radps (0.6),
 // observe_offset_m (1.5), observe_side (0 = the robot's side), look_frames (3), join_fraction
-// (0.5), stall_s (12), answer_wait_s (8), control_rate_hz (10), pose_timeout_s (5).
+// (0.5), stall_s (12), answer_wait_s (8), control_rate_hz (10), pose_timeout_s (5),
+// camera_rate_hz (100: as fast as the camera goes).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -114,12 +116,15 @@ class StandInLine final : public lineup::Component {
       throw lineup::ConfigError(std::string(ctx.name()) + ": " + e.what());
     }
     period_s_ = 1.0 / rate_hz;
+    camera_rate_hz_ = p.get_in_range<double>("camera_rate_hz", 100.0, 0.0, 1000.0,
+                                             "stereo pairs asked for while the line is looked at (camera/stereo/demand), Hz");
 
     cmd_pub_ = ctx.publisher(topics::kLineCmdVel);
     head_pub_ = ctx.publisher(topics::kHeadCmd);
     speech_pub_ = ctx.publisher(topics::kSpeechRequest);
     status_pub_ = ctx.publisher(topics::kLineStatus);
     estimate_pub_ = ctx.publisher(topics::kLineEstimate);
+    demand_pub_ = ctx.publisher(topics::kCameraStereoDemand);
 
     task_sub_ = ctx.subscribe(topics::kLineTask, [this](const msg::LineTask& t) { on_task(t); });
     pose_sub_ = ctx.subscribe(topics::kNavPose, [this](const msg::PoseEstimate& m) {
@@ -172,6 +177,7 @@ class StandInLine final : public lineup::Component {
     status_timer_ = ctx.timer(from_seconds(0.5), [this] {
       publish_status();
       if (task_id_ != 0) publish_estimate();
+      publish_demand();
     });
   }
 
@@ -191,6 +197,18 @@ class StandInLine final : public lineup::Component {
   }
 
  private:
+  // The camera is needed while the line is looked at: finding its end, joining, in line.
+  void publish_demand() {
+    const line::State st = behavior_->state();
+    const bool looking = st == line::State::kApproaching || st == line::State::kSearching ||
+                         st == line::State::kJoining || st == line::State::kInLine;
+    msg::CameraDemand d;
+    lineup::stamp(d.header(), ctx_->now(), demand_seq_++, "base");
+    d.requester("stand_in_line");
+    d.rate_hz(static_cast<float>(looking ? camera_rate_hz_ : 0.0));
+    d.hold_s(2.0f);  // refreshed every 0.5 s
+    demand_pub_.publish(d);
+  }
   void drop(const char* topic, const char* why) {
     ++dropped_;
     if (dropped_ == 1 || dropped_ % 100 == 0) {
@@ -218,6 +236,7 @@ class StandInLine final : public lineup::Component {
         task_start_s_ = now;
         failed_detail_.clear();
         behavior_->start(pose_of(t.point_of_service()), now);
+        publish_demand();  // the camera on at once
         ctx_->log().info("task {}: stand in line at ({:.2f}, {:.2f}), line direction {:.0f} deg{}", task_id_,
                          t.point_of_service().x_m(), t.point_of_service().y_m(),
                          t.point_of_service().theta_rad() * 180.0 / line::kPi, behavior_->config().paper_mode ? " (paper mode)" : "");
@@ -389,6 +408,9 @@ class StandInLine final : public lineup::Component {
   lineup::Publisher<msg::LineEstimate> estimate_pub_;
   lineup::Subscription task_sub_, pose_sub_, odom_sub_, people_sub_, laser_sub_, sonar_sub_, bump_sub_, head_sub_;
   lineup::Timer timer_, status_timer_;
+  lineup::Publisher<msg::CameraDemand> demand_pub_;
+  double camera_rate_hz_ = 100.0;
+  std::uint64_t demand_seq_ = 0;
 };
 
 }  // namespace behavior

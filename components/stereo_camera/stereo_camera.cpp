@@ -6,14 +6,24 @@
 // |---------------|-----|------------------|--------|---------------------------|----------------------------------------|
 // | camera/stereo | out | msg::StereoFrame | sensor | per pair (sim: camera_rate_hz, 5 Hz) | mono8
 // left/right, calibration; loaned |
+// | camera/stereo/demand | in | msg::CameraDemand | event | from each consumer, ~1 Hz | on_demand only |
 //
-// Parameters: backend (default "sim"; the only backend so far), frame_id ("stereo_left": the
-// left optical frame, z forward, x right, y down). Pairs whose capture stamp does not advance
-// are dropped (counted). The header stamp is the pair's capture time on the host's clock
-// (simulated time in simulation).
+// Parameters: backend (default "sim"), frame_id ("stereo_left": the left optical frame, z
+// forward, x right, y down), on_demand (false). Pairs whose capture stamp does not advance are
+// dropped (counted). The header stamp is the pair's capture time on the host's clock (simulated
+// time in simulation).
+//
+// on_demand: true streams only as fast as the live demands on camera/stereo/demand ask (their
+// highest rate_hz; nothing when none is live). The rate is passed to the device
+// (hal::StereoCamera::set_rate_hz: the simulator then renders only those pairs) and, for devices
+// that cannot change it, enforced here by dropping the pairs in between.
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstring>
+#include <map>
 #include <memory>
+#include <string>
 
 #include <spdlog/spdlog.h>
 #include <lineup/core/component.hpp>
@@ -47,17 +57,84 @@ class StereoCamera final : public lineup::Component {
     ctx_ = &ctx;
     frame_id_ =
         ctx.param<std::string>("frame_id", "stereo_left", "frame of the left optical centre");
+    on_demand_ = ctx.param<bool>("on_demand", false,
+                                 "stream only as fast as camera/stereo/demand asks (nothing when nobody asks)");
     camera_ = hal::open<hal::StereoCamera>(ctx);
     pub_ = ctx.publisher(lineup::topics::kCameraStereo);
     camera_->on_pair([this](const hal::StereoPairView& p) { publish(p); });
+    if (on_demand_) {
+      demand_sub_ = ctx.subscribe(lineup::topics::kCameraStereoDemand,
+                                  [this](const msg::CameraDemand& d) { on_demand_sample(d); });
+    }
   }
-  void on_activate() override { active_ = true; }
-  void on_deactivate() override { active_ = false; }
-  void on_cleanup() override { camera_.reset(); }
+  void on_activate() override {
+    active_ = true;
+    if (on_demand_) {
+      apply_rate(0.0);  // nobody has asked yet
+      expiry_timer_ = ctx_->timer(std::chrono::milliseconds(200), [this] { update_rate(); });
+    }
+  }
+  void on_deactivate() override {
+    active_ = false;
+    expiry_timer_.reset();
+  }
+  void on_cleanup() override {
+    demand_sub_.reset();
+    camera_.reset();
+  }
 
  private:
+  struct Demand {
+    double rate_hz = 0.0;
+    std::int64_t until_ns = 0;
+  };
+  void on_demand_sample(const msg::CameraDemand& d) {
+    const std::string who = d.requester().to_string();
+    if (who.empty() || !std::isfinite(d.rate_hz()) || d.rate_hz() < 0.0f || !std::isfinite(d.hold_s()) ||
+        d.hold_s() < 0.0f) {
+      if (bad_demands_++ == 0)
+        ctx_->log().warn("camera/stereo/demand: sample from '{}' dropped (rate_hz {}, hold_s {}); further ones counted",
+                         who, d.rate_hz(), d.hold_s());
+      return;
+    }
+    demands_[who] = {d.rate_hz(), static_cast<std::int64_t>(d.header().stamp_ns()) +
+                                      static_cast<std::int64_t>(static_cast<double>(d.hold_s()) * 1e9)};
+    update_rate();
+  }
+  // The highest live demand; expired ones are forgotten.
+  void update_rate() {
+    if (!active_) return;
+    const std::int64_t now = ctx_->now().count();
+    double rate = 0.0;
+    for (auto it = demands_.begin(); it != demands_.end();) {
+      if (it->second.until_ns < now) {
+        it = demands_.erase(it);
+      } else {
+        rate = std::max(rate, it->second.rate_hz);
+        ++it;
+      }
+    }
+    if (rate != rate_hz_) apply_rate(rate);
+  }
+  void apply_rate(double rate_hz) {
+    rate_hz_ = rate_hz;
+    device_rate_ = camera_->set_rate_hz(rate_hz);
+    ctx_->log().debug("camera/stereo on demand: {:.2f} Hz ({})", rate_hz, device_rate_ ? "device" : "dropping here");
+  }
+  // On demand: is this pair wanted? (The device may deliver more than asked, or at its own rate.)
+  bool wanted(lineup::Nanos stamp) {
+    if (!on_demand_) return true;
+    if (rate_hz_ <= 0.0) return false;
+    const auto period_ns = static_cast<std::int64_t>(0.9e9 / rate_hz_);  // 10 %: capture jitter
+    return !have_published_ || (stamp - last_published_).count() >= period_ns;
+  }
+
   void publish(const hal::StereoPairView& p) {
     if (!active_) return;
+    if (!wanted(p.capture_stamp)) {
+      ++not_needed_;
+      return;
+    }
     if (have_last_ && p.capture_stamp <= last_stamp_) {
       if (dropped_++ == 0)
         ctx_->log().warn("stereo pair {} dropped: its stamp does not advance", p.seq);
@@ -99,6 +176,8 @@ class StereoCamera final : public lineup::Component {
     loan.publish();
     last_stamp_ = p.capture_stamp;
     have_last_ = true;
+    last_published_ = p.capture_stamp;
+    have_published_ = true;
   }
 
   lineup::Context* ctx_ = nullptr;
@@ -109,6 +188,16 @@ class StereoCamera final : public lineup::Component {
   bool have_last_ = false;
   lineup::Nanos last_stamp_{0};
   std::uint64_t seq_ = 0, dropped_ = 0, no_loan_ = 0;
+  // On demand.
+  bool on_demand_ = false;
+  lineup::Subscription demand_sub_;
+  lineup::Timer expiry_timer_;
+  std::map<std::string, Demand> demands_;
+  double rate_hz_ = -1.0;
+  bool device_rate_ = false;
+  bool have_published_ = false;
+  lineup::Nanos last_published_{0};
+  std::uint64_t bad_demands_ = 0, not_needed_ = 0;
 };
 
 }  // namespace drivers

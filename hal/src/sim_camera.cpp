@@ -8,6 +8,7 @@
 // construction; the backend checks that the two images and the calibration agree and that the
 // geometry fits the buffers, and drops (counts) samples that do not.
 #include <spdlog/spdlog.h>
+#include <lineup/core/header.hpp>
 #include <lineup/topics.hpp>
 
 #include "sim_backends.hpp"
@@ -25,6 +26,16 @@ class SimStereoCamera final : public StereoCamera {
   explicit SimStereoCamera(Context& ctx) : ctx_(ctx) {
     sub_ =
         ctx.subscribe(topics::kSimCameraStereo, [this](const msg::StereoFrame& f) { receive(f); });
+    rate_pub_ = ctx.publisher(topics::kSimCameraStereoRate);
+  }
+  // The simulator renders at this rate (capped by its camera_rate_hz); the last request holds.
+  bool set_rate_hz(double rate_hz) override {
+    msg::CameraDemand d;
+    lineup::stamp(d.header(), ctx_.now(), rate_seq_++, "stereo_left");
+    d.requester("stereo");
+    d.rate_hz(static_cast<float>(rate_hz));
+    d.hold_s(0.0f);
+    return rate_pub_.publish(d);
   }
   StereoCalibration calibration() const override { return calibration_; }
   void on_pair(std::function<void(const StereoPairView&)> listener) override {
@@ -83,6 +94,8 @@ class SimStereoCamera final : public StereoCamera {
   std::uint64_t received_ = 0;
   std::uint64_t rejected_ = 0;
   Subscription sub_;
+  Publisher<msg::CameraDemand> rate_pub_;
+  std::uint64_t rate_seq_ = 0;
   std::function<void(const StereoPairView&)> listener_;
 };
 

@@ -46,6 +46,9 @@ inline constexpr Topic<msg::SpeechStatus> kSpeechStatus{"speech/status", QosPres
 // Stereo camera (components/stereo_camera, docs/components/stereo_camera.md): the rectified
 // pair with calibration, the people detector's input. Plain: published with Publisher::loan().
 inline constexpr Topic<msg::StereoFrame> kCameraStereo{"camera/stereo", QosPreset::kSensor};
+// Who needs pairs, how often (the driver's on_demand mode): stand_in_line while it looks and
+// waits in line, the navigator (personal-space costs) while it drives.
+inline constexpr Topic<msg::CameraDemand> kCameraStereoDemand{"camera/stereo/demand", QosPreset::kEvent};
 
 // Cup holder: the camera's images (components/cup_camera) and what cup_detector makes of them.
 inline constexpr Topic<msg::MonoImage> kCupImage{"cup/image", QosPreset::kSensor};
@@ -93,6 +96,8 @@ inline constexpr Topic<msg::CupState> kSimCupState{"sim/cup/state", QosPreset::k
 inline constexpr Topic<msg::MonoImage> kSimCupImage{"sim/cup/image", QosPreset::kSensor};
 // The rendered stereo pair (both images, one stamp = the simulated time they show).
 inline constexpr Topic<msg::StereoFrame> kSimCameraStereo{"sim/camera/stereo", QosPreset::kSensor};
+// The rate the sim backend of the stereo driver wants rendered (0 = none; absent: camera_rate_hz).
+inline constexpr Topic<msg::CameraDemand> kSimCameraStereoRate{"sim/camera/stereo/rate", QosPreset::kState};
 // Ground truth: for evaluation and tools ONLY. No behaviour component may subscribe to it.
 inline constexpr Topic<msg::GroundTruth> kSimGroundTruth{"sim/ground_truth", QosPreset::kSensor};
 

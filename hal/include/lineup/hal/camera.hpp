@@ -74,6 +74,10 @@ class LINEUP_HAL_EXPORT StereoCamera {
   // Called on the component's executor for every pair.
   virtual void on_pair(std::function<void(const StereoPairView&)> listener) = 0;
   virtual std::uint64_t pairs_received() const = 0;
+  // Asks the device for about rate_hz pairs per second (0: none for now). False when the device
+  // cannot change its rate (the driver then drops the pairs it does not need). The simulator's
+  // camera renders only what is asked for: most of a simulated run's CPU is the rendered pair.
+  virtual bool set_rate_hz(double /*rate_hz*/) { return false; }
 };
 
 }  // namespace lineup::hal
