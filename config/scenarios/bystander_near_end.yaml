@@ -1,5 +1,8 @@
 # Three in line; a bystander beside the last person (off the line's axis, facing the line), and
-# one standing behind the end of the line but facing away (near the line, not in it).
+# one standing just behind the end of the line and a little off its axis, on the far side from the
+# robot, facing any way (waiting for a friend, reading a phone): near the line, not in it. By
+# position and personal space alone (the paper's rule) they are the next in line; the paper's
+# robot queued behind such a person and stayed there (paper, Section 5).
 map: ../maps/xavier_floor.yaml
 seed: 31
 time_limit_s: 900
@@ -11,6 +14,6 @@ line:
   orientation_sigma_deg: 8
 bystanders:
   - {near: last, side: left, offset_m: [1.5, 2.5], along_m: [-0.3, 0.3], facing: line}
-  - {near: last, side: left, offset_m: [0.2, 0.4], along_m: [1.6, 1.9], facing: away}
+  - {near: last, side: right, offset_m: [0.40, 0.55], along_m: [0.65, 0.80], facing: random}
 service:
   time_s: [20, 40]

@@ -149,6 +149,7 @@ TEST_CASE("the attendant serves the head; the served person leaves; the others m
 
 TEST_CASE("a late joiner walks in and joins the end of the line", "[line][late]") {
   Scenario s = load_scenario(scenario_path("late_joiner"));
+  s.line.count = 2;
   s.late_joiners = {{1.0, 1, "arrival", 2.0}};
   s.service.time_s = {100.0, 100.0};
   World w(s);
@@ -167,6 +168,7 @@ TEST_CASE("a late joiner walks in and joins the end of the line", "[line][late]"
 
 TEST_CASE("a late joiner gets in line behind the robot when the robot is at the end", "[line][late]") {
   Scenario s = load_scenario(scenario_path("late_joiner"));
+  s.line.count = 2;
   s.late_joiners = {{2.0, 1, "arrival", 2.0}};
   s.service.time_s = {100.0, 100.0};
   // Put the robot where the third person would stand.

@@ -450,16 +450,11 @@ void World::update_robot_membership() {
 // --- people ---
 
 void World::spawn_late_joiners() {
-  // The end of the line as the robot would approach it (robot-triggered arrivals).
+  // Robot-triggered arrivals: the robot near the place where the next person would stand (the
+  // end slot: behind the last in line, or the point of service when nobody is in line).
   auto robot_near_end = [&](double within_m) {
-    Vec2 end = position(scenario_.places.pose("point_of_service"));
-    for (auto it = line_.rbegin(); it != line_.rend(); ++it) {
-      if (!it->is_robot) {
-        end = position(people_[index_of(it->id)].pose);
-        break;
-      }
-    }
-    return norm(position(robot_.pose()) - end) <= within_m;
+    const Slot end = end_slot(Agent{});
+    return norm(position(robot_.pose()) - position(end.pose)) <= within_m;
   };
   for (std::size_t k = 0; k < pending_.size();) {
     Pending& q = pending_[k];
@@ -477,7 +472,7 @@ void World::spawn_late_joiners() {
       for (Pending& r : pending_) {
         if (&r != &q && r.group == q.group) r.time_ns = (t += to_ns(r.interval_s));
       }
-      log("the robot is within " + std::to_string(q.robot_within_m) + " m of the end of the line");
+      log("the robot is within " + std::to_string(q.robot_within_m) + " m of the end of the line (where the next would stand)");
     }
     const Pending p = q;
     pending_.erase(pending_.begin() + static_cast<std::ptrdiff_t>(k));

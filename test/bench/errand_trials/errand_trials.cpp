@@ -82,6 +82,9 @@ struct Options {
   int first_domain = 220;
   double sim_limit_s = 1200.0;
   double wall_limit_s = 3600.0;  // lockstep: slow machines are slow, not wrong
+  // A robot that has not moved 0.2 m in this much simulated time after the order is stuck (e.g.
+  // queued behind someone who is not in line): the trial fails then instead of at sim_limit_s.
+  double stuck_s = 240.0;
   double return_tolerance_m = 0.6;
   std::string places = "maps/xavier_floor.places.yaml";
   std::string return_place;  // empty: the robot's start pose
@@ -121,7 +124,7 @@ struct Watch {
   bool errand_seen = false;
   bool joined = false;             // robot_line_index >= 0 seen
   int first_index = -1;            // the robot's place when it first joined
-  int in_line_before_join = 0;     // people in line in the last ground truth before joining
+  int in_line_before_join = 0;     // people in line (not the robot) when it first joined
   int best_index = 1 << 30;        // smallest place seen (0 = at the point of service)
   bool cut_in = false;
   bool served = false;
@@ -136,6 +139,8 @@ struct Watch {
   int last_index = -1;
   bool let_in = false;             // someone who came later got ahead of the robot
   double last_truth_s = -1.0;
+  msg::Pose2D moved_from;          // where the robot was when it last moved 0.2 m
+  double moved_s = 0.0;            // ... and when
   double waiting_s = 0.0;
   double in_band_s = 0.0;
 };
@@ -263,13 +268,19 @@ Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::
       w.have_start = true;
     }
     w.last = g.robot_pose();
+    if (std::hypot(w.last.x_m() - w.moved_from.x_m(), w.last.y_m() - w.moved_from.y_m()) > 0.2) {
+      w.moved_from = w.last;
+      w.moved_s = w.sim_s;
+    }
     int in_line = 0;
     for (const auto& p : g.people()) in_line += p.in_line() ? 1 : 0;
     const int idx = g.robot_line_index();
     if (idx >= 0 && !w.joined) {
+      // The robot's first place must be the end: everyone in line at that moment is ahead of it.
+      // (Counted in the same sample: someone may reach the line in the same instant.)
       w.joined = true;
       w.first_index = idx;
-      w.in_line_before_join = w.last_in_line;
+      w.in_line_before_join = in_line;
     }
     // Cutting in: the robot given a place ahead of someone who was in line before it, i.e. its
     // index falls while the number of people ahead did not.
@@ -331,6 +342,11 @@ Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::
       reason = "simulated time limit reached";
       break;
     }
+    if (ordered && opt.stuck_s > 0.0 && w.sim_s - w.moved_s > opt.stuck_s) {
+      reason = "stuck: the robot did not move 0.2 m in " + std::to_string(static_cast<int>(opt.stuck_s)) +
+               " simulated s (errand: " + (w.status ? w.status->detail().to_string() : std::string("?")) + ")";
+      break;
+    }
     if (wall_s > opt.wall_limit_s) {
       reason = "wall time limit reached";
       break;
@@ -383,6 +399,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", opt.seed, "seed of the first trial; trial i uses seed + i");
   app.add_option("--first-domain", opt.first_domain, "DDS domain of job 0; job j uses first + j")->check(CLI::Range(0, 232));
   app.add_option("--sim-limit-s", opt.sim_limit_s, "simulated time limit per trial, s");
+  app.add_option("--stuck-s", opt.stuck_s, "fail a trial whose robot has not moved 0.2 m in this long (simulated s, 0 = never)");
   app.add_option("--wall-limit-s", opt.wall_limit_s, "wall time limit per trial, s");
   app.add_option("--return-tolerance-m", opt.return_tolerance_m, "how near the return pose counts as back, m");
   app.add_option("--deployment", opt.deployment, "the errand deployment to run")->check(CLI::ExistingFile);

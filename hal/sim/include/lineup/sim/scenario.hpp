@@ -45,8 +45,9 @@ struct LateJoinerSpec {
   int count = 1;
   std::string from_place = "arrival";
   double interval_s = 2.0;
-  // >= 0: not before the robot comes this close to the end of the line (the last person in it,
-  // or the point of service when nobody is): a race for the last place, as in the paper's failures.
+  // >= 0: not before the robot comes this close to the end of the line: the place where the next
+  // person would stand (behind the last in it, or the point of service when nobody is). A race for
+  // the last place, as in the paper's failures.
   double robot_within_m = -1.0;
 };
 
