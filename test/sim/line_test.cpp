@@ -187,6 +187,29 @@ TEST_CASE("a late joiner gets in line behind the robot when the robot is at the 
   check_spacing(w);
 }
 
+TEST_CASE("a late joiner steps round the robot standing in its way", "[line][late]") {
+  Scenario s = load_scenario(scenario_path("late_joiner"));
+  s.line.count = 2;
+  s.late_joiners = {{1.0, 1, "line_side", 2.0}};
+  s.service.time_s = {100.0, 100.0};
+  {
+    // The robot halfway on the straight way from line_side to where the third would stand.
+    const World probe(s);
+    const Person& last = by_id(probe, probe.line().back().id);
+    const double sl = probe.line_path().project(position(last.pose));
+    const Vec2 slot = position(place_behind(probe.line_path(), s.personal_space, last.pose, sl, 0.5, 0.0).pose);
+    const Vec2 from = position(s.places.pose("line_side"));
+    s.robot.start = {0.5 * (slot.x_m + from.x_m), 0.5 * (slot.y_m + from.y_m), 0.0};
+  }
+  World w(s);
+  run_for(w, 25.0);
+  const Person& joiner = w.people().back();
+  CHECK(joiner.line_index == 2);
+  CHECK(joiner.role == Role::kInLine);
+  CHECK(w.robot_line_index() == -1);
+  CHECK(w.bump_bits() == 0u);
+}
+
 TEST_CASE("a robot-triggered late joiner arrives only when the robot nears the end of the line", "[line][late]") {
   Scenario s = load_scenario(scenario_path("late_joiner"));
   LateJoinerSpec l;

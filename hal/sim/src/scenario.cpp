@@ -316,13 +316,15 @@ Scenario load_scenario(const fs::path& path) {
   if (YamlReader::has(root, "walking")) {
     const YAML::Node n = root["walking"];
     const std::string e = "walking";
-    r.check_keys(n, e, {"speed_mps", "acceleration_mps2", "turn_rate_deg_s", "reaction_s", "move_threshold_m"});
+    r.check_keys(n, e, {"speed_mps", "acceleration_mps2", "turn_rate_deg_s", "reaction_s", "move_threshold_m",
+                        "robot_clearance_m"});
     WalkSpec& w = s.walking;
     w.speed_mps = r.get_number(n, e, "speed_mps", w.speed_mps, 0.05, 5.0);
     w.acceleration_mps2 = r.get_number(n, e, "acceleration_mps2", w.acceleration_mps2, 0.05, 20.0);
     w.turn_rate_rad_s = r.get_number(n, e, "turn_rate_deg_s", w.turn_rate_rad_s / kRadPerDeg, 1.0, 3600.0) * kRadPerDeg;
     w.reaction_s = r.get_range(n, e, "reaction_s", w.reaction_s, 0.0, 60.0);
     w.move_threshold_m = r.get_number(n, e, "move_threshold_m", w.move_threshold_m, 0.01, 2.0);
+    w.robot_clearance_m = r.get_number(n, e, "robot_clearance_m", w.robot_clearance_m, 0.0, 2.0);
   }
   if (YamlReader::has(root, "bodies")) {
     const YAML::Node n = root["bodies"];

@@ -583,14 +583,37 @@ bool World::walk_toward(std::size_t i, Vec2 goal, double dt_s, bool face_motion)
   a.speed_mps = std::min({w.speed_mps, v_stop, a.speed_mps + w.acceleration_mps2 * dt_s});
   const double step = std::min(a.speed_mps * dt_s, dist);
   const Vec2 next = here + (step / dist) * d;
-  // Do not walk into the robot (wait instead); walking away from it is always allowed.
+  // Do not walk into the robot: step round it (along the keep-off circle, on the side nearer the
+  // goal), or wait when that is blocked too. Walking away from it is always allowed.
   Person moved = person;
   moved.pose.x_m = next.x_m;
   moved.pose.y_m = next.y_m;
   const Vec2 r = position(robot_.pose());
-  const Circle keep_off{r, robot_.params().radius_m + 0.05};
+  const Circle keep_off{r, robot_.params().radius_m + w.robot_clearance_m};
   if (overlaps(keep_off, body_footprint(moved)) && norm(next - r) < norm(here - r)) {
-    a.speed_mps = 0.0;
+    const Vec2 out = here - r;
+    const double out_m = norm(out);
+    bool stepped = false;
+    if (out_m > 1e-6) {
+      const Vec2 u = (1.0 / out_m) * out;
+      // The two tangents; the one that turns less from the way to the goal, then the other.
+      const Vec2 t1{-u.y_m, u.x_m}, t2{u.y_m, -u.x_m};
+      const bool first = dot(t1, d) >= dot(t2, d);
+      for (const Vec2& t : {first ? t1 : t2, first ? t2 : t1}) {
+        if (dot(t, d) < 0.0) continue;  // never away from the goal
+        const Vec2 side = here + step * t;
+        Person sidestep = person;
+        sidestep.pose.x_m = side.x_m;
+        sidestep.pose.y_m = side.y_m;
+        if (overlaps(keep_off, body_footprint(sidestep)) && norm(side - r) < out_m) continue;
+        if (face_motion) turn_toward(i, heading_to(here, side), dt_s);
+        person.pose.x_m = side.x_m;
+        person.pose.y_m = side.y_m;
+        stepped = true;
+        break;
+      }
+    }
+    if (!stepped) a.speed_mps = 0.0;
     return false;
   }
   if (face_motion) turn_toward(i, heading_to(here, goal), dt_s);

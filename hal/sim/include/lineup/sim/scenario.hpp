@@ -83,6 +83,9 @@ struct WalkSpec {
   double turn_rate_rad_s = 3.0;
   std::pair<double, double> reaction_s{0.3, 1.0};  // delay before moving up
   double move_threshold_m = 0.15;                   // a gap this big makes someone move up
+  // People walking keep this much room between their body and the robot's rim: they stop or
+  // step round it rather than brush past (a robot entering the line is given way to).
+  double robot_clearance_m = 0.25;
 };
 
 struct RobotSpec {
