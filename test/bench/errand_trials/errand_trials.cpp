@@ -143,12 +143,27 @@ struct Watch {
   double moved_s = 0.0;            // ... and when
   double waiting_s = 0.0;
   double in_band_s = 0.0;
+  bool settled = false;            // has stood inside the band once (entered)
+  double ahead_moved_s = -1e9;     // when the one in front last moved
+  std::map<std::uint32_t, std::pair<double, double>> people_at;  // last positions, by id
 };
 
 // The spacing to the one in front by the chain of personal spaces (paper, Section 2), over the
-// time since the last ground truth, while the robot stands in line (not while it enters or moves
-// up: the world counts it in line before it has arrived at its spot).
+// time since the last ground truth, while the robot waits in line: from the first moment it stands
+// inside the band (before that it is still entering: the world counts it in line once it is near
+// its place), not while it moves, and not while the one in front moves up or within
+// kReactionS after (a person in line lags the one ahead by a reaction time too).
+constexpr double kReactionS = 1.5;
+constexpr double kMovingMps = 0.05;
+
 void judge_spacing(const Options& opt, const msg::GroundTruth& g, int idx, double dt_s, Watch& w) {
+  for (const auto& p : g.people()) {
+    auto it = w.people_at.find(p.id());
+    if (it != w.people_at.end() && dt_s > 0.0 && static_cast<int>(p.line_index()) == idx - 1 && p.in_line() &&
+        std::hypot(p.pose().x_m() - it->second.first, p.pose().y_m() - it->second.second) > kMovingMps * dt_s)
+      w.ahead_moved_s = w.sim_s;
+    w.people_at[p.id()] = {p.pose().x_m(), p.pose().y_m()};
+  }
   if (idx <= 0 || dt_s <= 0.0 || dt_s > 1.0) return;
   if (std::abs(g.robot_twist().vx_mps()) > 0.01 || std::abs(g.robot_twist().omega_radps()) > 0.05) return;
   for (const auto& p : g.people()) {
@@ -157,8 +172,12 @@ void judge_spacing(const Options& opt, const msg::GroundTruth& g, int idx, doubl
     const lineup::line::Pose2 robot{g.robot_pose().x_m(), g.robot_pose().y_m(), g.robot_pose().theta_rad()};
     const auto band = lineup::line::chain_spacing(opt.personal_space, ahead, robot);
     const double d = std::hypot(ahead.x_m - robot.x_m, ahead.y_m - robot.y_m);
+    const bool inside = d >= band.closest_m - opt.band_tolerance_m && d <= band.farthest_m + opt.band_tolerance_m;
+    if (!w.settled && !inside) return;  // still entering
+    w.settled = true;
+    if (w.sim_s - w.ahead_moved_s < kReactionS) return;
     w.waiting_s += dt_s;
-    if (d >= band.closest_m - opt.band_tolerance_m && d <= band.farthest_m + opt.band_tolerance_m) w.in_band_s += dt_s;
+    if (inside) w.in_band_s += dt_s;
     return;
   }
 }
@@ -479,9 +498,14 @@ int main(int argc, char** argv) {
   csv << "index,family,mode,seed,success,sim_s,wall_s,waiting_s,in_band_fraction,reason\n";
   double sim_total_s = 0.0;
   std::map<std::string, std::array<int, 4>> table;  // family -> ok_full, n_full, ok_paper, n_paper
+  std::size_t not_run = 0;
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const auto& t = trials[i];
     const auto& v = verdicts[i];
+    if (v.reason.empty() || v.reason == "interrupted") {  // never started, or stopped by us: no verdict
+      ++not_run;
+      continue;
+    }
     csv << i << ',' << t.family << ',' << (t.paper_mode ? "paper" : "full") << ',' << t.seed << ',' << v.success << ','
         << v.sim_s << ',' << v.wall_s << ',' << v.waiting_s << ',' << v.band_fraction() << ",\"" << v.reason << "\"\n";
     sim_total_s += v.sim_s;
@@ -505,8 +529,9 @@ int main(int argc, char** argv) {
   std::printf("%-12s %14s %14s\n", "overall", cell(all[0], all[1]).c_str(), cell(all[2], all[3]).c_str());
   std::printf("goal: full >= 99%% (the paper: 70%%)  %s\n",
               all[1] == 0 ? "-" : (all[0] >= 0.99 * all[1] ? "MET" : "NOT MET"));
-  std::printf("wall %.0f s for %zu trials with %d job(s); simulated %.0f s; simulated/wall %.2f\n", wall_s, trials.size(),
-              opt.jobs, sim_total_s, wall_s > 0 ? sim_total_s / wall_s : 0.0);
+  if (not_run > 0) std::printf("%zu trial(s) not run or interrupted: left out above\n", not_run);
+  std::printf("wall %.0f s for %zu trials with %d job(s); simulated %.0f s; simulated/wall %.2f\n", wall_s,
+              trials.size() - not_run, opt.jobs, sim_total_s, wall_s > 0 ? sim_total_s / wall_s : 0.0);
   std::printf("results: %s\n", (opt.out_dir / "trials.csv").c_str());
   if (g_interrupted) return 130;
   return opt.require_success && all[0] < all[1] ? 1 : 0;
