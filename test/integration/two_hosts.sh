@@ -50,9 +50,17 @@ heard=$(grep -Eo 'heard [0-9]+ messages' "$work/b.log" | grep -Eo '[0-9]+')
 in_use() { ls -l /proc/[0-9]*/fd 2>/dev/null | grep -q "/dev/shm/$1\$" || grep -qs "/dev/shm/$1\$" /proc/[0-9]*/maps; }
 ls /dev/shm > "$work/shm_after"
 leftover=""
+# Fast DDS names a port's files by the port number, and domain d's ports are 7400 + 250 d .. + 249:
+# port files of other domains belong to other programs (e.g. a trial run beside the tests).
+ours_port() {
+  local n; n=$(echo "$1" | sed -nE 's/^(sem\.)?fastrtps_port([0-9]+).*/\2/p')
+  [ -z "$n" ] && return 0
+  [ "$n" -ge $((7400 + 250 * domain)) ] && [ "$n" -lt $((7650 + 250 * domain)) ]
+}
 for f in $(comm -13 "$work/shm_before" "$work/shm_after"); do
   case "$f" in  # what these processes create: Fast DDS segments, ports, locks; our pool directory
-    fastrtps_*|sem.fastrtps_*|"$(basename "${LINEUP_SHM_DIR:-none}")") in_use "$f" || leftover="$leftover $f" ;;
+    fastrtps_*|sem.fastrtps_*|"$(basename "${LINEUP_SHM_DIR:-none}")")
+      ours_port "$f" && ! in_use "$f" && leftover="$leftover $f" ;;
   esac
 done
 [ -z "$leftover" ] || fail "shared-memory files left behind:$leftover"

@@ -234,7 +234,7 @@ const std::set<std::string> k_non_plain_types = {
     "lineup::msg::ComponentStatus", "lineup::msg::ErrandOrder", "lineup::msg::ErrandStatus",
     "lineup::msg::GroundTruth",     "lineup::msg::Heartbeat",   "lineup::msg::LineEstimate",
     "lineup::msg::NavStatus",       "lineup::msg::People",      "lineup::msg::SpeechRequest",
-    "lineup::msg::SpeechStatus",    "lineup::msg::LineStatus"};
+    "lineup::msg::SpeechStatus",    "lineup::msg::LineStatus",  "lineup::msg::CameraDemand"};
 
 // Building blocks nested in messages; every other type is a message with a header.
 const std::set<std::string> k_headerless_types = {
