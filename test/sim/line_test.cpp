@@ -29,6 +29,14 @@ const Person& by_id(const World& w, std::uint32_t id) {
 }
 
 // Every adjacent pair in line is spaced within [closest, farthest] for how they stand.
+// Where the next person would stand behind the last in line of scenario s (the middle of the band).
+Pose2 next_place(const Scenario& s) {
+  const World probe(s);
+  const Person& last = by_id(probe, probe.line().back().id);
+  const double sl = probe.line_path().project(position(last.pose));
+  return place_behind(probe.line_path(), s.personal_space, last.pose, sl, 0.5, 0.0).pose;
+}
+
 void check_spacing(const World& w) {
   for (std::size_t k = 1; k < w.line().size(); ++k) {
     const Spacing b = w.spacing_bounds(k);
@@ -172,12 +180,7 @@ TEST_CASE("a late joiner gets in line behind the robot when the robot is at the 
   s.late_joiners = {{2.0, 1, "arrival", 2.0}};
   s.service.time_s = {100.0, 100.0};
   // Put the robot where the third person would stand.
-  {
-    const World probe(s);
-    const Person& last = by_id(probe, probe.line().back().id);
-    const double sl = probe.line_path().project(position(last.pose));
-    s.robot.start = place_behind(probe.line_path(), s.personal_space, last.pose, sl, 0.5, 0.0).pose;
-  }
+  s.robot.start = next_place(s);
   World w(s);
   w.step();
   CHECK(w.robot_line_index() == 2);
@@ -192,15 +195,10 @@ TEST_CASE("a late joiner steps round the robot standing in its way", "[line][lat
   s.line.count = 2;
   s.late_joiners = {{1.0, 1, "line_side", 2.0}};
   s.service.time_s = {100.0, 100.0};
-  {
-    // The robot halfway on the straight way from line_side to where the third would stand.
-    const World probe(s);
-    const Person& last = by_id(probe, probe.line().back().id);
-    const double sl = probe.line_path().project(position(last.pose));
-    const Vec2 slot = position(place_behind(probe.line_path(), s.personal_space, last.pose, sl, 0.5, 0.0).pose);
-    const Vec2 from = position(s.places.pose("line_side"));
-    s.robot.start = {0.5 * (slot.x_m + from.x_m), 0.5 * (slot.y_m + from.y_m), 0.0};
-  }
+  // The robot halfway on the straight way from line_side to where the third would stand.
+  const Vec2 slot = position(next_place(s));
+  const Vec2 from = position(s.places.pose("line_side"));
+  s.robot.start = {0.5 * (slot.x_m + from.x_m), 0.5 * (slot.y_m + from.y_m), 0.0};
   World w(s);
   run_for(w, 25.0);
   const Person& joiner = w.people().back();
@@ -226,13 +224,8 @@ TEST_CASE("a robot-triggered late joiner arrives only when the robot nears the e
   CHECK(far.people().size() == people);
 
   // The robot placed behind the last person: the first arrives at once, the second 3 s later.
-  {
-    const World probe(s);
-    const Person& last = by_id(probe, probe.line().back().id);
-    const double sl = probe.line_path().project(position(last.pose));
-    s.robot.start = place_behind(probe.line_path(), s.personal_space, last.pose, sl, 0.5, 0.0).pose;
-    s.robot.start.x_m -= 0.8;  // a little further back along the (straight, eastward) line: ~1.6 m away
-  }
+  s.robot.start = next_place(s);
+  s.robot.start.x_m -= 0.8;  // a little further back along the (straight, eastward) line
   World near(s);
   run_for(near, 1.5);
   CHECK(near.people().size() == people + 1);
