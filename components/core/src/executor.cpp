@@ -3,6 +3,7 @@
 #include <pthread.h>
 
 #include <atomic>
+#include <climits>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -55,6 +56,10 @@ struct Executor::Impl : std::enable_shared_from_this<Executor::Impl> {
   std::function<void(const std::string&)> on_error;
   std::thread thread;
   int clock_listener = -1;
+  // The earliest simulated-clock timer deadline (ns) while the loop sleeps: the clock listener
+  // wakes this executor only when simulated time reaches it, not at every step of the world.
+  // LLONG_MIN while the loop is awake (wake at any tick), LLONG_MAX with no clock timer.
+  std::atomic<long long> clock_due_ns{LLONG_MIN};
 
   // The executors of this process, for lockstep quiescence queries.
   static std::mutex& registry_mutex() {
@@ -176,6 +181,7 @@ void Executor::Impl::loop() {
     std::shared_ptr<TimerImpl> due;
     Nanos earliest_wall = Nanos::max();
     bool has_clock_timer = false;
+    Nanos earliest_clock = Nanos::max();
     if (dispatching) {
       for (const auto& t : timers) {
         const Nanos now = t->wall ? steady_now : clock_now;
@@ -187,6 +193,7 @@ void Executor::Impl::loop() {
           earliest_wall = std::min(earliest_wall, steady_now + wait);
         } else {
           has_clock_timer = true;
+          earliest_clock = std::min(earliest_clock, t->next);
         }
       }
     }
@@ -232,6 +239,14 @@ void Executor::Impl::loop() {
       continue;  // a listener may have posted work here
     }
     woken = false;
+    // Tell the clock listener when to wake us, then look at the clock once more: a tick between
+    // the scan above and this store would otherwise be missed (the listener fences likewise).
+    clock_due_ns.store(has_clock_timer ? earliest_clock.count() : LLONG_MAX, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    if (has_clock_timer && clock.now() >= earliest_clock) {
+      clock_due_ns.store(LLONG_MIN, std::memory_order_relaxed);
+      continue;
+    }
     auto pred = [&] {
       return !running || woken || !tasks.empty() || !idle_tasks.empty() ||
              (dispatching && !ready.empty());
@@ -247,6 +262,7 @@ void Executor::Impl::loop() {
     } else {
       cv.wait(lock, pred);
     }
+    clock_due_ns.store(LLONG_MIN, std::memory_order_relaxed);
   }
 }
 
@@ -254,7 +270,10 @@ Executor::Executor(std::string name, const Clock& clock)
     : impl_(std::make_shared<Impl>(std::move(name), clock)) {
   std::weak_ptr<Impl> weak = impl_;
   impl_->clock_listener = const_cast<Clock&>(clock).add_listener([weak] {
-    if (auto e = weak.lock()) e->wake();
+    auto e = weak.lock();
+    if (!e) return;
+    std::atomic_thread_fence(std::memory_order_seq_cst);  // pairs with the loop's fence
+    if (e->clock.now().count() >= e->clock_due_ns.load(std::memory_order_relaxed)) e->wake();
   });
   impl_->owner = this;
   {
