@@ -310,6 +310,12 @@ class Simulator final : public lineup::Component {
     render_.reset();  // joins the render thread; a frame in flight is dropped
     render_busy_ = false;
     waiting_for_render_ = false;
+    if (pairs_rendered_ > 0) {
+      ctx_->log().info("{} stereo pairs rendered, {:.1f} % of their pixels ray-cast (the rest cached); "
+                       "{} mostly ray-cast (cameras moving)",
+                       pairs_rendered_, 100.0 * traced_share_sum_ / static_cast<double>(pairs_rendered_),
+                       pairs_mostly_traced_);
+    }
     write_trace();
   }
   void on_cleanup() override {
@@ -437,6 +443,10 @@ class Simulator final : public lineup::Component {
       return;
     }
     const auto& f = render_->frame();
+    ++pairs_rendered_;
+    const double traced = static_cast<double>(f.traced_px) / (2.0 * f.left.width * f.left.height);
+    traced_share_sum_ += traced;
+    if (traced > 0.5) ++pairs_mostly_traced_;
     auto loan = camera_pub_.loan();
     if (!loan) {
       if (camera_no_loan_++ == 0) ctx_->log().warn("sim/camera/stereo: no loan (pool exhausted), frame dropped");
@@ -716,6 +726,9 @@ class Simulator final : public lineup::Component {
   lineup::Timer timer_;
   // Cameras
   std::uint64_t camera_every_ = 0;  // steps per frame; 0 = off
+  std::uint64_t pairs_rendered_ = 0;       // for the log at deactivation
+  std::uint64_t pairs_mostly_traced_ = 0;  // more than half of the pixels ray-cast
+  double traced_share_sum_ = 0.0;
   std::uint64_t camera_divider_ = 1;  // render every n-th of those (the driver's rate); 0 = none
   lineup::Subscription rate_sub_;
   std::uint64_t camera_seq_ = 0, camera_no_loan_ = 0, render_generation_ = 0;

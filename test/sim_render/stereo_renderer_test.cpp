@@ -243,6 +243,57 @@ TEST_CASE("the background cache gives the same images as rendering from scratch"
   check({lr::test::person(2, 2.6, -0.2, 0.0, 12)});
 }
 
+TEST_CASE("people who stand still are not traced again, and the images stay exact", "[renderer][cache]") {
+  // A line of people standing still in front of cameras that stand still: after the first frame
+  // only the pixels of someone who moves (or of what they uncover) are traced. Each frame is
+  // compared with a fresh renderer's, bit for bit.
+  OccupancyMap map = lr::test::room_map(8.0, 8.0, -2.0, -4.0);
+  const lr::StaticScene scene(map, {lr::Box{{3.5, -1.2, 0.3}, 1.0, 0.5, 1.0, 7}});
+  lr::StereoCameraConfig cfg = lr::StereoCameraConfig{}.scaled(0.5);
+  lr::StereoCameraConfig uncached = cfg;
+  uncached.background_cache = false;
+  lr::StereoRenderer cached(cfg);
+  const Pose2 robot{0.1, 0.0, 0.05};
+  const lineup::sim::render::HeadState head{0.0, 0.05};
+  const std::size_t all_px = 2 * static_cast<std::size_t>(cfg.width_px) * cfg.height_px;
+  int frame = 0;
+  auto render = [&](const std::vector<Person>& people) {
+    INFO("frame " << frame);
+    lr::StereoFrame a = cached.render(scene, people, robot, head, 70 + frame);
+    const lr::StereoFrame b = lr::StereoRenderer(uncached).render(scene, people, robot, head, 70 + frame);
+    CHECK(a.left.data == b.left.data);
+    CHECK(a.right.data == b.right.data);
+    CHECK(a.depth.data == b.depth.data);
+    CHECK(a.labels.data == b.labels.data);
+    CHECK(b.traced_px == all_px);
+    ++frame;
+    return a.traced_px;
+  };
+  // Two people, the second partly behind the first.
+  std::vector<Person> line{lr::test::person(1, 2.0, 0.1, 0.0, 11), lr::test::person(2, 2.8, 0.25, 0.0, 12)};
+  CHECK(render(line) == all_px);
+  CHECK(render(line) == 0);  // nobody moved: nothing traced, yet new noise
+  CHECK(render(line) == 0);
+  line[1].pose.x_m -= 0.2;  // the one behind moves up: only around them
+  const std::size_t moved = render(line);
+  CHECK(moved > 0);
+  CHECK(moved < all_px / 4);
+  CHECK(render(line) == 0);
+  line[0].pose.theta_rad = 0.5;  // turning on the spot changes their pixels too
+  CHECK(render(line) > 0);
+  line[0].body.hat = true;  // so does a hat
+  line[0].body.hat_height_m = 0.1;
+  line[0].body.hat_radius_m = 0.12;
+  CHECK(render(line) > 0);
+  line[0].id = 9;  // another id: other clothes and labels
+  CHECK(render(line) > 0);
+  std::swap(line[0], line[1]);  // the same people listed in another order: traced again, exact
+  CHECK(render(line) > 0);
+  line.pop_back();  // one leaves: what they covered comes back
+  CHECK(render(line) > 0);
+  CHECK(render(line) == 0);
+}
+
 TEST_CASE("wall depth equals an independent 2-D cast for every pixel", "[renderer]") {
   // Thin walls, a pillar and a doorway, seen from several poses: the renderer's per-frame wall
   // table must agree with casting each pixel's ray through the grid.

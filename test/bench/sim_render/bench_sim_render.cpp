@@ -1,8 +1,10 @@
 // Benchmark: time to render one stereo pair (default 640x480) of the simulated foyer with 0, 3 and
 // 6 people in line at the counter, on one thread unless --threads says otherwise. Prints wall time
-// (mean, median, min) and the median CPU time of the process per pair, from scratch (camera moving:
-// no background cache) and with the camera standing still (the static scene cached, people traced
-// again), and the ratio of the two CPU times.
+// (mean, median, min) and the median CPU time of the process per pair, and the share of pixels
+// ray-cast, in three cases: the camera moving (nothing cached), the camera standing still while
+// the people walk (1 cm per pair: the static scene cached, people traced again), and camera and
+// people standing still (waiting in line: only the image noise is new). Prints the CPU ratio of
+// moving to each of the other two.
 //
 //   lineup_bench_sim_render [--renders N] [--threads T] [--scale S] [--supersample K] [--quick]
 #include <algorithm>
@@ -158,23 +160,30 @@ int main(int argc, char** argv) {
     // The robot stands behind the line, looking at the counter.
     const Pose2 robot{1.2, 3.7, 0.05};
     const lr::HeadState head{0.0, 0.08};
+    enum class Case { kMoving, kWalking, kStill };
     for (int n : {0, 3, 6}) {
       double cpu_moving_ms = 0.0;
-      for (lr::StereoRenderer* r : {&uncached, &cached}) {
-        lr::StereoRenderer& renderer = *r;
-        const bool still = r == &cached;
-        const std::vector<Person> people = line_of(n);
+      for (Case c : {Case::kMoving, Case::kWalking, Case::kStill}) {
+        lr::StereoRenderer& renderer = c == Case::kMoving ? uncached : cached;
+        const bool still = c != Case::kMoving;
+        std::vector<Person> people = line_of(n);
         renderer.render(scene, people, robot, head, 0, frame);  // warm-up (fills the cache)
         std::vector<double> ms;
         std::vector<double> cpu_ms;
+        double traced = 0.0;
         for (int i = 0; i < args.renders; ++i) {
+          if (c == Case::kWalking) {
+            for (Person& p : people) p.pose.x_m += 0.01;
+          }
           const double c0 = process_cpu_ms();
           const auto t0 = std::chrono::steady_clock::now();
           renderer.render(scene, people, robot, head, static_cast<std::uint64_t>(i + 1), frame);
           const auto t1 = std::chrono::steady_clock::now();
           cpu_ms.push_back(process_cpu_ms() - c0);
           ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+          traced += static_cast<double>(frame.traced_px);
         }
+        traced /= args.renders * 2.0 * cfg.width_px * cfg.height_px;
         int person_px = 0;
         for (lr::Label l : frame.labels.data)
           person_px += lr::label_kind(l) == lr::SurfaceKind::kPerson;
@@ -184,11 +193,13 @@ int main(int argc, char** argv) {
         const double median = sorted[sorted.size() / 2];
         std::sort(cpu_ms.begin(), cpu_ms.end());
         const double cpu_med = cpu_ms[cpu_ms.size() / 2];
+        const char* name = c == Case::kMoving ? "moving" : c == Case::kWalking ? "walking" : "still";
         std::printf(
-            "%-8d %-8s %10.2f %10.2f %10.2f %10.2f %10.1f   (%.1f%% of the left image on people)",
-            n, still ? "still" : "moving", mean, median, sorted.front(), cpu_med, 1000.0 / mean,
-            100.0 * person_px / static_cast<double>(frame.labels.data.size()));
-        if (still && cpu_med > 0.0) std::printf("  moving/still %.1fx", cpu_moving_ms / cpu_med);
+            "%-8d %-8s %10.2f %10.2f %10.2f %10.2f %10.1f   (%.1f%% of the left image on people, "
+            "%.1f%% of pixels traced)",
+            n, name, mean, median, sorted.front(), cpu_med, 1000.0 / mean,
+            100.0 * person_px / static_cast<double>(frame.labels.data.size()), 100.0 * traced);
+        if (still && cpu_med > 0.0) std::printf("  moving/%s %.1fx", name, cpu_moving_ms / cpu_med);
         std::printf("\n");
         if (!still) cpu_moving_ms = cpu_med;
         if (person_px == 0 && n > 0) {

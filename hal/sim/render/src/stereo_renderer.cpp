@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -77,6 +78,7 @@ struct ScreenBounds {
 
 struct PersonGeom {
   std::uint32_t id = 0;
+  std::uint64_t key = 0;  // hash of everything that shapes its pixels (id, pose, body)
   double cx = 0.0;
   double cy = 0.0;
   double fx = 1.0;  // facing
@@ -173,11 +175,27 @@ void check_body(const Person& p) {
   }
 }
 
+// A hash of every input of a person's pixels; 0 is never returned (0 means "nobody").
+std::uint64_t person_key(const Person& p) {
+  const BodyShape& b = p.body;
+  std::uint64_t h = mix64(0x5eedULL + p.id);
+  auto add = [&h](double v) { h = mix64(h ^ std::bit_cast<std::uint64_t>(v)); };
+  for (double v : {p.pose.x_m, p.pose.y_m, p.pose.theta_rad, b.height_m, b.shoulder_width_m,
+                   b.chest_depth_m, b.head_radius_m, b.head_forward_m, b.neck_radius_m,
+                   b.neck_length_m, b.leg_radius_m, b.leg_separation_m, b.arm_radius_m,
+                   b.hat_height_m, b.hat_radius_m}) {
+    add(v);
+  }
+  h = mix64(h ^ (static_cast<std::uint64_t>(b.texture_seed) << 1 | (b.hat ? 1u : 0u)));
+  return h == 0 ? 1 : h;
+}
+
 PersonGeom make_person(const Person& p) {
   check_body(p);
   const BodyShape& b = p.body;
   PersonGeom g;
   g.id = p.id;
+  g.key = person_key(p);
   g.cx = p.pose.x_m;
   g.cy = p.pose.y_m;
   g.fx = std::cos(p.pose.theta_rad);
@@ -386,17 +404,20 @@ struct Frame {
   struct BackgroundCache* background = nullptr;  // null: no cache
 };
 
-// What the static scene (floor, ceiling, walls, boxes: everything but people) gave each pixel
-// for one pair of camera poses: the grey level before noise and, for the left camera, depth and
-// label. A pixel is cached once it has been traced with no person among its candidates, which is
-// exactly how it would be traced again; pixels that people may cover are always traced. While the
-// robot and its head stand still (most of the time in line), only the people are traced again,
-// and the images are bit-identical to rendering from scratch.
+// What each pixel was given the last time it was traced, for one pair of camera poses: the grey
+// level before noise and, for the left camera, depth and label, with the signature of the people
+// among its candidates (0 for none: the static scene alone). A pixel's trace depends only on the
+// camera, the static scene and those people, so a pixel whose candidates are the same people in
+// the same order, none of them moved (same signature), is not traced again. While the robot and
+// its head stand still (most of the time in line) only the pixels of people who moved, or whose
+// bounds moved over them or away, are traced, and the images are bit-identical to rendering from
+// scratch (the noise is added afresh to every frame).
 struct BackgroundCache {
   std::uint64_t scene_id = 0;
   std::array<CameraPose, 2> cam{};
   std::array<std::vector<float>, 2> grey;
   std::array<std::vector<std::uint8_t>, 2> valid;
+  std::array<std::vector<std::uint64_t>, 2> sig;
   std::vector<float> depth;
   std::vector<Label> label;
 };
@@ -613,7 +634,8 @@ Label label_of(const Frame& f, const Hit& h) {
 }
 
 // `row` collects the candidates of the row, `pix` those of one pixel (both reused, no allocation).
-void render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix) {
+// Returns how many pixels were traced (the others came from the cache).
+int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix) {
   const CameraIntrinsics& k = f.k;
   row.people.clear();
   for (const PersonGeom& g : *f.people) {
@@ -641,14 +663,16 @@ void render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix
   BackgroundCache* bg = f.background;
   const std::size_t row0 = static_cast<std::size_t>(v) * k.width_px;
   Hit h;
+  int traced = 0;
   for (int u = 0; u < k.width_px; ++u) {
     pix.people.clear();
     for (const PersonGeom* g : row.people) {
       if (u >= g->screen[cam].u0 && u <= g->screen[cam].u1) pix.people.push_back(g);
     }
     const std::size_t idx = row0 + static_cast<std::size_t>(u);
-    const bool static_pixel = pix.people.empty();
-    if (bg && static_pixel && bg->valid[cam][idx]) {
+    std::uint64_t sig = 0;
+    for (const PersonGeom* g : pix.people) sig = mix64(sig ^ g->key);
+    if (bg && bg->valid[cam][idx] && bg->sig[cam][idx] == sig) {
       float grey = bg->grey[cam][idx];
       if (cam == 0) {
         depth_row[u] = bg->depth[idx];
@@ -660,6 +684,7 @@ void render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix
       grey_row[u] = to_grey(grey);
       continue;
     }
+    ++traced;
     pix.boxes.clear();
     for (const BoxGeom* b : row.boxes) {
       if (u >= b->screen[cam].u0 && u <= b->screen[cam].u1) pix.boxes.push_back(b);
@@ -694,13 +719,12 @@ void render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix
     }
     float grey = sum * static_cast<float>(inv_ss * inv_ss);
     if (bg) {
-      bg->valid[cam][idx] = static_pixel ? 1 : 0;
-      if (static_pixel) {
-        bg->grey[cam][idx] = grey;
-        if (cam == 0) {
-          bg->depth[idx] = depth_row[u];
-          bg->label[idx] = label_row[u];
-        }
+      bg->valid[cam][idx] = 1;
+      bg->sig[cam][idx] = sig;
+      bg->grey[cam][idx] = grey;
+      if (cam == 0) {
+        bg->depth[idx] = depth_row[u];
+        bg->label[idx] = label_row[u];
       }
     }
     if (f.sigma > 0.0f) {
@@ -709,6 +733,7 @@ void render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix
     }
     grey_row[u] = to_grey(grey);
   }
+  return traced;
 }
 
 void build_wall_table(const StaticScene& scene, const CameraPose& cam, const CameraIntrinsics& k,
@@ -900,6 +925,7 @@ void StereoRenderer::render(const StaticScene& scene, std::span<const Person> pe
       for (int c = 0; c < 2; ++c) {
         bg.grey[c].assign(n, 0.0f);
         bg.valid[c].assign(n, 0);
+        bg.sig[c].assign(n, 0);
       }
       bg.depth.assign(n, 0.0f);
       bg.label.assign(n, Label{});
@@ -916,6 +942,7 @@ void StereoRenderer::render(const StaticScene& scene, std::span<const Person> pe
   // the result is the same for any number of threads.
   const int jobs = 2 * k.height_px;
   std::atomic<int> next{0};
+  std::atomic<std::size_t> traced{0};
   auto work = [&]() {
     RowScratch row;
     RowScratch pix;
@@ -923,9 +950,11 @@ void StereoRenderer::render(const StaticScene& scene, std::span<const Person> pe
       s->people.reserve(impl_->people.size());
       s->boxes.reserve(impl_->boxes.size());
     }
+    std::size_t n = 0;
     for (int j = next.fetch_add(1); j < jobs; j = next.fetch_add(1)) {
-      render_row(f, j / k.height_px, j % k.height_px, row, pix);
+      n += static_cast<std::size_t>(render_row(f, j / k.height_px, j % k.height_px, row, pix));
     }
+    traced.fetch_add(n);
   };
   const int n_threads = std::min(cfg.threads, jobs);
   std::vector<std::thread> pool;
@@ -933,6 +962,7 @@ void StereoRenderer::render(const StaticScene& scene, std::span<const Person> pe
   for (int t = 1; t < n_threads; ++t) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
+  out.traced_px = traced.load();
 }
 
 }  // namespace lineup::sim::render

@@ -72,8 +72,8 @@ struct StereoCameraConfig {
   double max_depth_m = 30.0;     // surfaces deeper than this (optical z) are not seen: background
   int supersample = 1;           // n x n rays per pixel (grey levels averaged), 1..4
   int threads = 1;               // rows split over this many threads, 1..64; same result for any
-  // Keep what the static scene gave each pixel while the cameras stand still, and trace again
-  // only where people may be (same images, bit for bit; one renderer per camera pair).
+  // Keep what each pixel was given while the cameras stand still, and trace again only where a
+  // person moved, came or went (same images, bit for bit; one renderer per camera pair).
   bool background_cache = true;
   StereoMount mount;
 

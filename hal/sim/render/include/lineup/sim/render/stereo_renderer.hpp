@@ -33,6 +33,9 @@ struct StereoFrame {
   double baseline_m = 0.0;
   Transform3 X_WCL;  // left optical frame in the world
   Transform3 X_WCR;  // right optical frame in the world
+  // Pixels of both cameras ray-cast for this frame; the others came from the renderer's cache
+  // (StereoCameraConfig::background_cache). 2 x width x height when nothing was cached.
+  std::size_t traced_px = 0;
 };
 
 class StereoRenderer {
