@@ -18,13 +18,13 @@
 // | speech/request    | out | msg::SpeechRequest   | event   | on demand                 | "Excuse me, are you in line?" |
 // | line/status       | out | msg::LineStatus      | state   | on change and 2 Hz        | LINE_STATE_*, people_ahead, detail |
 // | line/estimate     | out | msg::LineEstimate    | state   | 2 Hz while a task runs    | frame "map": members, end of line, direction |
-// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz                      | camera_rate_hz while finding, joining, in line; else 0 |
+// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz                      | camera_rate_hz while finding and joining, in_line_camera_rate_hz in line; else 0 |
 //
 // Parameters (docs/components/stand_in_line.md): paper_mode (false), personal_space_file
 // ("personal_space.yaml", relative to config/), max_speed_mps (0.20), max_omega_radps (0.6),
 // observe_offset_m (1.5), observe_side (0 = the robot's side), look_frames (3), join_fraction
 // (0.5), stall_s (12), answer_wait_s (8), control_rate_hz (10), pose_timeout_s (5),
-// camera_rate_hz (100: as fast as the camera goes).
+// camera_rate_hz (100: as fast as the camera goes), in_line_camera_rate_hz (2).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -118,6 +118,9 @@ class StandInLine final : public lineup::Component {
     period_s_ = 1.0 / rate_hz;
     camera_rate_hz_ = p.get_in_range<double>("camera_rate_hz", 100.0, 0.0, 1000.0,
                                              "stereo pairs asked for while the line is looked at (camera/stereo/demand), Hz");
+    in_line_camera_rate_hz_ = p.get_in_range<double>(
+        "in_line_camera_rate_hz", 2.0, 0.0, 1000.0,
+        "stereo pairs asked for while waiting in line, Hz (the one in front is followed by laser and sonar)");
 
     cmd_pub_ = ctx.publisher(topics::kLineCmdVel);
     head_pub_ = ctx.publisher(topics::kHeadCmd);
@@ -197,15 +200,17 @@ class StandInLine final : public lineup::Component {
   }
 
  private:
-  // The camera is needed while the line is looked at: finding its end, joining, in line.
+  // The camera is needed while the line is looked at: finding its end and joining (every pair),
+  // and, less often, in line (whether the one in front is in line, who leaves ahead).
   void publish_demand() {
     const line::State st = behavior_->state();
     const bool looking = st == line::State::kApproaching || st == line::State::kSearching ||
-                         st == line::State::kJoining || st == line::State::kInLine;
+                         st == line::State::kJoining;
+    const double rate_hz = looking ? camera_rate_hz_ : st == line::State::kInLine ? in_line_camera_rate_hz_ : 0.0;
     msg::CameraDemand d;
     lineup::stamp(d.header(), ctx_->now(), demand_seq_++, "base");
     d.requester("stand_in_line");
-    d.rate_hz(static_cast<float>(looking ? camera_rate_hz_ : 0.0));
+    d.rate_hz(static_cast<float>(rate_hz));
     d.hold_s(2.0f);  // refreshed every 0.5 s
     demand_pub_.publish(d);
   }
@@ -410,6 +415,7 @@ class StandInLine final : public lineup::Component {
   lineup::Timer timer_, status_timer_;
   lineup::Publisher<msg::CameraDemand> demand_pub_;
   double camera_rate_hz_ = 100.0;
+  double in_line_camera_rate_hz_ = 2.0;
   std::uint64_t demand_seq_ = 0;
 };
 

@@ -65,6 +65,8 @@ struct Run {
   std::set<std::uint32_t> in_line_at_join;  // ids in line when the robot reported IN_LINE
   std::optional<std::uint64_t> joined_ns;
   std::optional<msg::GroundTruth> settled;  // ground truth when first standing still in line
+  float joining_max_demand_hz = -1.0f;      // camera/stereo/demand while the status said JOINING
+  float in_line_last_demand_hz = -1.0f;     // ... the last while it said IN_LINE
 };
 
 double along(const msg::Pose2D& pos, double x, double y) {
@@ -92,6 +94,15 @@ void stand_in_line_on(const std::string& scenario) {
         g.header().stamp_ns() > *run.joined_ns + 3'000'000'000ULL && std::abs(g.robot_twist().vx_mps()) < 0.01 &&
         std::abs(g.robot_twist().omega_radps()) < 0.01) {
       run.settled = g;
+    }
+  });
+  auto demand_sub = obs.context.subscribe(lineup::topics::kCameraStereoDemand, [&](const msg::CameraDemand& d) {
+    std::lock_guard<std::mutex> lock(run.m);
+    if (!run.status || d.requester().to_string() != "stand_in_line") return;
+    if (run.status->state() == msg::LINE_STATE_JOINING) {
+      run.joining_max_demand_hz = std::max(run.joining_max_demand_hz, d.rate_hz());
+    } else if (run.status->state() == msg::LINE_STATE_IN_LINE && !run.settled) {
+      run.in_line_last_demand_hz = d.rate_hz();
     }
   });
   auto clock_sub = obs.context.subscribe(lineup::topics::kClock, [&](const msg::Clock& c) {
@@ -180,6 +191,9 @@ void stand_in_line_on(const std::string& scenario) {
     CHECK(along(pos, p.pose().x_m(), p.pose().y_m()) < s_robot);
   }
   CHECK_FALSE(run.in_line_at_join.empty());
+  // The camera: every pair while joining, in_line_camera_rate_hz (2 Hz) once in line.
+  CHECK(run.joining_max_demand_hz == 100.0f);
+  CHECK(run.in_line_last_demand_hz == 2.0f);
 }
 
 }  // namespace
