@@ -10,16 +10,19 @@
 // | speech/status  | in  | msg::SpeechStatus  | event   | per utterance event | matched by request_id                   |
 // | cup/state      | in  | msg::CupState      | state   | the detector's      | cup_present                             |
 // | nav/pose       | in  | msg::PoseEstimate  | state   | the localiser's     | map frame: "where the order was given"  |
+// | base/state     | in  | msg::BaseState     | state   | the base driver's   | bumped: the base stands for a bump      |
+// | base/bumpers   | in  | msg::BumpPanels    | sensor  | the base driver's   | whether a panel is pressed              |
 // | errand/status  | out | msg::ErrandStatus  | state   | on change, and 1 Hz | phase (ERRAND_PHASE_*), progress 0..1, detail |
 // | drive/select   | out | msg::DriveSelect   | state   | on change           | NAVIGATOR, STAND_IN_LINE or NONE         |
 // | nav/goal       | out | msg::NavGoal       | event   | per goal            | map frame, GO / CANCEL                  |
 // | line/task      | out | msg::LineTask      | event   | per task            | START / LEAVE / CANCEL, map frame       |
 // | speech/request | out | msg::SpeechRequest | event   | per utterance       | SAY / CANCEL                            |
 // | cup/command    | out | msg::CupCommand    | event   | before ordering     | TAKE_REFERENCE (the holder is empty)    |
+// | base/clear_bump | out | msg::VelocityCommand | event | after a bump, 1 Hz until cleared | v = omega = 0; panels released bump_release_s |
 //
 // Parameters (docs/components/errand.md): places_file, approach_place, point_of_service_place,
-// default_return_place, xy_tolerance_m, yaw_tolerance_deg, max_v_mps, nav_retries, the
-// timeouts (*_timeout_s), phrase, thanks_text, arrival_text, tick_rate_hz.
+// default_return_place, xy_tolerance_m, yaw_tolerance_deg, max_v_mps, nav_retries, max_bumps,
+// bump_release_s, the timeouts (*_timeout_s), phrase, thanks_text, arrival_text, tick_rate_hz.
 // clang-format on
 #include <chrono>
 #include <cmath>
@@ -102,6 +105,8 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
                                          "speed limit for the goals (0: navigator's)");
     c.nav_retries = p.get_in_range<int>("nav_retries", 1, 0, 10,
                                         "an aborted goal is sent again this many times");
+    c.max_bumps = p.get_in_range<int>("max_bumps", 3, 0, 100,
+                                      "bumps in one errand that are recovered from; one more fails it");
     auto timeout = [&](const char* key, double def, const char* what) {
       return from_seconds(p.get_in_range<double>(key, def, 0.1, 86400.0, what));
     };
@@ -119,6 +124,8 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
     c.timeouts.returning = timeout("returning_timeout_s", 900, "to get back, s");
     c.timeouts.response =
         timeout("response_timeout_s", 5, "for the navigator / stand_in_line to answer, s");
+    c.timeouts.bump_release = timeout(
+        "bump_release_s", 2, "after a bump, every panel released this long before the base's stop is cleared, s");
     c.default_phrase =
         p.get<std::string>("phrase", c.default_phrase, "said at the counter ({item}: the item)");
     c.thanks_text =
@@ -148,6 +155,7 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
     task_pub_ = ctx.publisher(topics::kLineTask);
     speech_pub_ = ctx.publisher(topics::kSpeechRequest);
     cup_cmd_pub_ = ctx.publisher(topics::kCupCommand);
+    clear_bump_pub_ = ctx.publisher(topics::kBaseClearBump);
 
     subs_.push_back(
         ctx.subscribe(topics::kErrandOrder, [this](const msg::ErrandOrder& o) { on_order(o); }));
@@ -179,6 +187,16 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
       if (s.localized() == 0) return;  // not trusted: not a place to come back to
       if (!finite(s.pose())) return drop("nav/pose", "pose not finite");
       errand_->on_pose(to_pose(s.pose()), ctx_->now());
+    }));
+    subs_.push_back(ctx.subscribe(topics::kBaseState, [this](const msg::BaseState& s) {
+      errand_->on_base(s.bumped() != 0, ctx_->now());
+    }));
+    subs_.push_back(ctx.subscribe(topics::kBaseBumpers, [this](const msg::BumpPanels& b) {
+      if (b.count() > b.pressed().size())
+        return drop("base/bumpers", "count " + std::to_string(b.count()) + " > 12");
+      bool any = false;
+      for (std::size_t i = 0; i < b.count(); ++i) any = any || b.pressed()[i] != 0;
+      errand_->on_bumpers(any, ctx_->now());
     }));
     tick_ = ctx.timer(from_seconds(1.0 / tick_hz), [this] {
       errand_->tick(ctx_->now());
@@ -277,6 +295,13 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
     c.action(msg::CUP_ACTION_TAKE_REFERENCE);
     cup_cmd_pub_.publish(c);
   }
+  void clear_bump() override {
+    msg::VelocityCommand c;  // all zero: v = omega = 0
+    lineup::stamp(c.header(), ctx_->now(), clear_seq_++, "base");
+    c.source(msg::VELOCITY_SOURCE_ERRAND);
+    clear_bump_pub_.publish(c);
+    ctx_->log().info("base/clear_bump sent: the panels have been released");
+  }
   void status(const le::Status& s) override {
     if (s.phase != last_logged_phase_ || s.detail != last_logged_detail_) {
       ctx_->log().info("order {}: {} {:.0f}% {}", s.order_id, le::to_string(s.phase),
@@ -305,13 +330,14 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
   lineup::Publisher<msg::LineTask> task_pub_;
   lineup::Publisher<msg::SpeechRequest> speech_pub_;
   lineup::Publisher<msg::CupCommand> cup_cmd_pub_;
+  lineup::Publisher<msg::VelocityCommand> clear_bump_pub_;
   std::vector<lineup::Subscription> subs_;
   lineup::Timer tick_;
   double tick_hz_ = 5.0;
   std::uint64_t ticks_ = 0;
   std::uint64_t dropped_ = 0;
   std::uint64_t goal_seq_ = 0, task_seq_ = 0, speech_seq_ = 0, drive_seq_ = 0, cup_seq_ = 0,
-                status_seq_ = 0;
+                status_seq_ = 0, clear_seq_ = 0;
   le::Phase last_logged_phase_ = le::Phase::kIdle;
   std::string last_logged_detail_;
 };

@@ -5,7 +5,9 @@
 #include <lineup/core/host.hpp>
 #include <lineup/topics.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -156,6 +158,52 @@ TEST_CASE(
     const auto e = peers.event_names();
     return !e.empty() && e.back() == "line cancel";
   }));
+  host.stop();
+}
+
+TEST_CASE("over DDS: after a bump the errand clears the base's stop once the panels are released") {
+  lineup::test::Observer obs(kDomain);
+  lineup::test::FakePeers peers(obs);
+  auto orders = obs.context.publisher(lineup::topics::kErrandOrder);
+  auto base_state = obs.context.publisher(lineup::topics::kBaseState);
+  auto bumpers = obs.context.publisher(lineup::topics::kBaseBumpers);
+  std::atomic<int> clears{0};
+  auto clear_sub = obs.context.subscribe(lineup::topics::kBaseClearBump, [&](const msg::VelocityCommand& c) {
+    if (c.v_mps() == 0.0 && c.omega_radps() == 0.0) ++clears;
+  });
+  lineup::Host host(errand_host());
+  host.start();
+  peers.publish_initial(5.0, 11.0);
+  REQUIRE(eventually([&] { return orders.matched() > 0 && base_state.matched() > 0 && clear_sub.matched() > 0; }));
+  peers.navigator_succeeds = false;  // it stays on its way to the counter
+  REQUIRE(start_order(orders, peers, 41));
+  auto publish = [&](bool bumped, bool pressed) {
+    msg::BaseState st;
+    st.bumped(bumped ? 1 : 0);
+    base_state.publish(st);
+    msg::BumpPanels b;
+    b.count(12);
+    b.pressed()[3] = pressed ? 1 : 0;
+    bumpers.publish(b);
+  };
+  publish(true, true);
+  REQUIRE(eventually([&] {
+    const auto st = peers.statuses();
+    return !st.empty() && st.back().detail().to_string().rfind("bump 1 of at most 3", 0) == 0;
+  }));
+  std::this_thread::sleep_for(2500ms);  // pressed all along: the stop must stay
+  publish(true, true);
+  CHECK(clears.load() == 0);
+  publish(true, false);  // released: cleared after bump_release_s (2 s)
+  REQUIRE(eventually([&] { return clears.load() > 0; }, 5s));
+  publish(false, false);
+  REQUIRE(eventually([&] {
+    const auto st = peers.statuses();
+    return !st.empty() && st.back().detail().to_string().rfind("bump", 0) != 0;  // the detail of before
+  }));
+  CHECK(peers.statuses().back().phase() == msg::ERRAND_PHASE_GOING_TO_COUNTER);
+  send_order(orders, 0, msg::ERRAND_ACTION_CANCEL);
+  REQUIRE(eventually([&] { return peers.finished(41); }));
   host.stop();
 }
 

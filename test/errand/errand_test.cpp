@@ -58,6 +58,7 @@ struct Recorder : le::Outputs {
     ++references;
     log.push_back("cup reference");
   }
+  void clear_bump() override { log.push_back("clear bump"); }
   void status(const le::Status& s) override { statuses.push_back(s); }
 
   // Log entries other than status, from index `from`.
@@ -589,4 +590,96 @@ TEST_CASE("a cup already reported before the wait counts; bad config is refused 
   c = test_config();
   c.approach_pose.x_m = NAN;
   CHECK_THROWS_WITH(le::Errand(c, f.out), Catch::Contains("approach_pose"));
+}
+
+TEST_CASE("a bump: reported, cleared once the panels have been released, the errand goes on", "[errand][bump]") {
+  Fixture f;
+  f.run_to(le::Step::kInLine);
+  const std::string before = f.out.last().detail;
+  const std::size_t mark = f.out.log.size();
+  f.errand.on_bumpers(true, f.now);
+  f.errand.on_base(true, f.now);
+  CHECK(f.out.last().detail.find("bump 1 of at most 3") != std::string::npos);
+  CHECK(f.errand.step() == le::Step::kInLine);
+  f.advance(5s);  // still pressed: nothing cleared
+  f.errand.on_bumpers(true, f.now);
+  f.advance(1s);
+  CHECK(f.out.since(mark).empty());
+  f.errand.on_bumpers(false, f.now);  // released
+  f.advance(1500ms);
+  CHECK(f.out.since(mark).empty());  // not yet bump_release (2 s)
+  f.advance(600ms);
+  CHECK(f.out.since(mark) == std::vector<std::string>{"clear bump"});
+  f.advance(500ms);  // not again within a second
+  CHECK(f.out.since(mark).size() == 1);
+  f.advance(600ms);  // the stop still on after a second: sent again
+  CHECK(f.out.since(mark).size() == 2);
+  f.errand.on_base(false, f.now);  // the base drives again
+  CHECK(f.out.last().detail == before);
+  f.advance(3s);
+  CHECK(f.out.since(mark).size() == 2);
+  CHECK(f.errand.step() == le::Step::kInLine);
+}
+
+TEST_CASE("a bump pressed again before release restarts the wait; too many bumps fail the errand", "[errand][bump]") {
+  le::Config c = test_config();
+  c.max_bumps = 2;
+  Fixture f(c);
+  f.run_to(le::Step::kGoingToCounter);
+  f.nav(le::NavState::kActive, 10.0);
+  for (int i = 1; i <= 2; ++i) {
+    f.errand.on_bumpers(true, f.now);
+    f.errand.on_base(true, f.now);
+    f.errand.on_base(true, f.now);  // base/state repeats: the same bump
+    CHECK(f.out.last().detail.find("bump " + std::to_string(i) + " of at most 2") != std::string::npos);
+    f.errand.on_bumpers(false, f.now);
+    f.advance(1s);
+    f.errand.on_bumpers(true, f.now);  // pressed again: the wait starts over
+    f.errand.on_bumpers(false, f.now);
+    const std::size_t mark = f.out.log.size();
+    f.advance(1500ms);
+    CHECK(f.out.since(mark).empty());
+    f.advance(600ms);
+    CHECK(f.out.since(mark) == std::vector<std::string>{"clear bump"});
+    f.errand.on_base(false, f.now);
+  }
+  f.errand.on_bumpers(true, f.now);
+  f.errand.on_base(true, f.now);  // the third
+  CHECK(f.errand.step() == le::Step::kFailed);
+  CHECK(f.out.last().detail.find("bumped into something 3 times") != std::string::npos);
+  CHECK(f.out.owner == le::DriveOwner::kNone);
+}
+
+TEST_CASE("bumps outside an errand are left to the base; a new order counts afresh", "[errand][bump]") {
+  Fixture f;
+  const std::size_t mark = f.out.log.size();
+  f.errand.on_bumpers(false, f.now);
+  f.errand.on_base(true, f.now);  // idle: not the errand's
+  f.advance(5s);
+  CHECK(f.out.since(mark).empty());
+  f.errand.on_base(false, f.now);
+  le::Config c = test_config();
+  c.max_bumps = 1;
+  Fixture g(c);
+  g.run_to(le::Step::kGoingToCounter);
+  g.errand.on_base(true, g.now);  // the one recovered from
+  g.errand.on_base(false, g.now);
+  REQUIRE(g.errand.cancel(0, g.now));
+  REQUIRE(g.order(8));  // a new errand: its own count
+  g.errand.on_base(true, g.now);
+  CHECK(g.errand.step() == le::Step::kGoingToCounter);
+  g.errand.on_base(false, g.now);
+  g.errand.on_base(true, g.now);  // its second
+  CHECK(g.errand.step() == le::Step::kFailed);
+  CHECK(g.out.last().detail.find("(max_bumps 1)") != std::string::npos);
+}
+
+TEST_CASE("errand config refuses a negative max_bumps and a zero bump_release", "[errand][bump]") {
+  Recorder out;
+  le::Config c = test_config();
+  c.max_bumps = -1;
+  CHECK_THROWS_WITH(le::Errand(c, out), Catch::Contains("max_bumps"));
+  c = test_config();
+  c.timeouts.bump_release = 0s;
+  CHECK_THROWS_WITH(le::Errand(c, out), Catch::Contains("bump_release"));
 }

@@ -174,6 +174,7 @@ void Config::validate() const {
   if (!(xy_tolerance_m > 0.0)) bad("xy_tolerance_m", "must be > 0");
   if (!(max_v_mps >= 0.0)) bad("max_v_mps", "must be >= 0");
   if (nav_retries < 0) bad("nav_retries", "must be >= 0");
+  if (max_bumps < 0) bad("max_bumps", "must be >= 0");
   const std::pair<const char*, Nanos> ts[] = {{"going_to_counter", timeouts.going_to_counter},
                                               {"finding_end_of_line", timeouts.finding_end_of_line},
                                               {"in_line", timeouts.in_line},
@@ -181,7 +182,8 @@ void Config::validate() const {
                                               {"waiting_for_cup", timeouts.waiting_for_cup},
                                               {"leaving_line", timeouts.leaving_line},
                                               {"returning", timeouts.returning},
-                                              {"response", timeouts.response}};
+                                              {"response", timeouts.response},
+                                              {"bump_release", timeouts.bump_release}};
   for (const auto& [name, d] : ts) {
     if (d <= Nanos(0)) bad(std::string("timeouts.") + name, "must be > 0");
   }
@@ -326,6 +328,9 @@ bool Errand::order(const Order& o, Nanos now) {
   goal_retries_left_ = config_.nav_retries;
   max_people_ahead_ = 0;
   note_.clear();
+  bumps_ = 0;
+  bump_active_ = false;
+  clear_sent_.reset();
   status_ = Status{};
   status_.order_id = o.order_id;
   have_published_ = false;
@@ -373,6 +378,45 @@ void Errand::shutdown(Nanos now) {
 
 void Errand::on_pose(const Pose2& X_MR, Nanos) {
   if (finite(X_MR)) last_pose_ = X_MR;
+}
+
+void Errand::on_bumpers(bool any_pressed, Nanos now) {
+  bumpers_heard_ = true;
+  if (any_pressed) {
+    released_since_.reset();
+  } else if (!released_since_) {
+    released_since_ = now;
+  }
+}
+
+void Errand::on_base(bool bump_stop, Nanos now) {
+  if (!bump_stop) {
+    if (bump_active_) {
+      bump_active_ = false;
+      clear_sent_.reset();
+      if (busy()) {
+        status_.detail = detail_before_bump_;
+        publish_status(false);
+      }
+    }
+    return;
+  }
+  if (!busy() || bump_active_) return;
+  bump_active_ = true;
+  clear_sent_.reset();
+  ++bumps_;
+  if (bumps_ > config_.max_bumps) {
+    bump_active_ = false;
+    fail(now, "bumped into something " + std::to_string(bumps_) + " times (max_bumps " +
+                  std::to_string(config_.max_bumps) + ")");
+    return;
+  }
+  detail_before_bump_ = status_.detail;
+  status_.detail = "bump " + std::to_string(bumps_) + " of at most " + std::to_string(config_.max_bumps) +
+                   ": the base stopped; going on once the panels have been released for " +
+                   secs_text(config_.timeouts.bump_release) +
+                   (bumpers_heard_ ? "" : " (no base/bumpers heard yet)");
+  publish_status(false);
 }
 
 void Errand::on_cup(const CupUpdate& u, Nanos now) {
@@ -569,6 +613,13 @@ void Errand::after_announcement(Nanos now, const std::string& note) {
 
 void Errand::tick(Nanos now) {
   if (!busy()) return;
+  // A bump: clear the base's stop once the panels have been released long enough (again every
+  // second until base/state says the stop is off).
+  if (bump_active_ && released_since_ && now - *released_since_ >= config_.timeouts.bump_release &&
+      (!clear_sent_ || now - *clear_sent_ >= std::chrono::seconds(1))) {
+    clear_sent_ = now;
+    out_.clear_bump();
+  }
   // The navigator and stand_in_line must answer within `response`.
   if (goal_id_ != 0 && !goal_answered_ && now - request_sent_ > config_.timeouts.response) {
     const std::string id = std::to_string(goal_id_);

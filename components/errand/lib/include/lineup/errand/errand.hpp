@@ -19,6 +19,10 @@
 // Every step has a timeout (Config::timeouts); the navigator and stand_in_line must answer a
 // goal or task within `response`. Once the cup is aboard, speech and line problems no longer
 // stop the errand (they are reported in the detail): bringing the cup back comes first.
+// Bumps: the base latches its bump stop when a panel is pressed. During an errand the errand
+// says so in the detail, and once every panel has been released for Config::bump_release it
+// clears the stop (Outputs::clear_bump) so that the navigator or stand_in_line drive on; more
+// than Config::max_bumps bumps in one errand fail it. Outside an errand the stop stays latched.
 // No call blocks; time comes in as `now` and timeouts are checked in tick().
 
 #include <chrono>
@@ -174,6 +178,8 @@ class Outputs {
   virtual void speak(const SpeechRequest& request) = 0;
   virtual void select_drive(DriveOwner owner) = 0;
   virtual void take_cup_reference() = 0;
+  // Clears the base's latched bump stop (base/clear_bump), sent once the panels are released.
+  virtual void clear_bump() = 0;
   // On every change of step, detail or people ahead, and when progress moves by >= 1 %.
   virtual void status(const Status& status) = 0;
 };
@@ -187,6 +193,8 @@ struct Timeouts {
   Nanos leaving_line = std::chrono::seconds(60);
   Nanos returning = std::chrono::minutes(15);
   Nanos response = std::chrono::seconds(5);  // navigator / stand_in_line answer a goal / task
+  // A bump: every panel released this long before the base's stop is cleared.
+  Nanos bump_release = std::chrono::seconds(2);
 };
 
 struct Config {
@@ -197,6 +205,7 @@ struct Config {
   double yaw_tolerance_rad = 0.35;
   double max_v_mps = 0.0;  // 0: the navigator's default
   int nav_retries = 1;     // an aborted goal is sent again this many times
+  int max_bumps = 3;       // bumps in one errand that are recovered from; one more fails it
   Timeouts timeouts;
   std::string default_phrase = "Hello. One {item}, please.";  // {item}: the order's item
   std::string thanks_text = "Thank you! Please put it on my tab.";
@@ -225,6 +234,10 @@ class Errand {
   void on_speech(const SpeechUpdate& update, Nanos now);
   void on_cup(const CupUpdate& update, Nanos now);
   void on_pose(const Pose2& X_MR, Nanos now);
+  // base/state: the base stands still for a bump (a panel pressed or the bump stop latched).
+  void on_base(bool bump_stop, Nanos now);
+  // base/bumpers: whether any panel is pressed now.
+  void on_bumpers(bool any_pressed, Nanos now);
   // Checks the timeouts. Call it regularly (the component: a few times per second).
   void tick(Nanos now);
   // The component stops: everything running is cancelled and the order fails.
@@ -274,6 +287,13 @@ class Errand {
   std::uint32_t speech_id_ = 0;  // utterance in flight (0: none)
   Nanos request_sent_{0};
   std::string note_;  // remarks carried to the final detail (e.g. a failed announcement)
+  // Bumps of the current errand.
+  int bumps_ = 0;
+  bool bump_active_ = false;              // the base stands for a bump; not cleared yet
+  bool bumpers_heard_ = false;
+  std::optional<Nanos> released_since_;   // every panel released since then
+  std::optional<Nanos> clear_sent_;       // the last base/clear_bump sent
+  std::string detail_before_bump_;
 };
 
 }  // namespace lineup::errand
