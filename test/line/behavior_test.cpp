@@ -374,8 +374,11 @@ TEST_CASE("behaviour in line: asks the one in front who stays still while the li
     REQUIRE(rig.run_until_state(State::kInLine, 200.0));
     const double x0 = rig.robot.x_m;
     CHECK(x0 == Approx(-2.45).margin(0.1));
-    // The head is served and leaves, the second moves up (a little aside, so the camera sees them
-    // past the third); the third stands still: not in line after all.
+    // A while later (longer than front_reaction_s: they all stood still meanwhile) the head is
+    // served and leaves, the second moves up (a little aside, so the camera sees them past the
+    // third); the third stands still: not in line after all.
+    rig.run_until([] { return false; }, cfg.front_reaction_s + 1.0);
+    REQUIRE(rig.b.state() == State::kInLine);
     rig.people[0].pose = {1.0, 2.0, 0.0};
     rig.people[1].pose = {0.0, 0.45, 0.0};
     rig.run_until([&] { return rig.b.state() != State::kInLine; }, 40.0);
@@ -396,6 +399,24 @@ TEST_CASE("behaviour in line: asks the one in front who stays still while the li
       CHECK(rig.b.replans() == 1);
     }
   }
+}
+
+TEST_CASE("behaviour in line: the one in front moving up with the line is not asked", "[behavior][bystander]") {
+  // As above, but the one in front steps up too, in the same moment as the one ahead of them:
+  // a person who moves with the line is in it, even if they leave a gap.
+  BehaviorConfig cfg = mode(false);
+  cfg.stall_s = 5.0;
+  cfg.answer_wait_s = 4.0;
+  Rig rig = beside_line(cfg, 3);
+  rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+  REQUIRE(rig.run_until_state(State::kInLine, 200.0));
+  rig.run_until([] { return false; }, cfg.front_reaction_s + 1.0);
+  rig.people[0].pose = {1.0, 2.0, 0.0};
+  rig.people[1].pose = {0.0, 0.45, 0.0};
+  rig.people[2].pose.x_m += 0.25;
+  rig.run_until([&] { return rig.b.state() != State::kInLine; }, 40.0);
+  CHECK(rig.said.empty());
+  CHECK(rig.b.state() == State::kInLine);
 }
 
 TEST_CASE("behaviour: cancel stops at once", "[behavior]") {

@@ -559,7 +559,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
       if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
     }
     bool line_left_them = false;
-    if (ahead && ahead->last_moved_s > *front_still_since_s_) {
+    if (ahead && ahead->last_moved_s > *front_still_since_s_ + cfg_.front_reaction_s) {
       const Spacing g = chain_spacing(ps_, ahead->person.pose, front_pose);
       line_left_them = norm(position(ahead->person.pose) - f_M) > g.farthest_m + rules_.spacing_tolerance_m;
     } else if (!ahead) {

@@ -82,6 +82,10 @@ struct BehaviorConfig {
   // Beyond the paper.
   double stall_s = 12.0;            // the one in front still this long while the line ahead moved
   double answer_wait_s = 8.0;       // after asking "are you in line?"
+  // The one ahead counts as having moved on only this long after the one in front last moved: a
+  // person in line follows the one ahead within a reaction time, and a track's position settles
+  // a few frames after the person stops (longer at a low camera rate).
+  double front_reaction_s = 3.0;
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -148,6 +152,8 @@ class Behavior {
   Command step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving);
 
   State state() const { return state_; }
+  // Turning the head to look somewhere, or looking: the camera's frames are counted now.
+  bool looking() const { return phase_ == Phase::kLook; }
   const std::string& detail() const { return detail_; }
   int people_ahead() const { return people_ahead_; }
   const LineView& line() const { return view_; }
