@@ -18,13 +18,14 @@
 // | speech/request    | out | msg::SpeechRequest   | event   | on demand                 | "Excuse me, are you in line?" |
 // | line/status       | out | msg::LineStatus      | state   | on change and 2 Hz        | LINE_STATE_*, people_ahead, detail |
 // | line/estimate     | out | msg::LineEstimate    | state   | 2 Hz while a task runs    | frame "map": members, end of line, direction |
-// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz                      | camera_rate_hz while finding and joining, in_line_camera_rate_hz in line; else 0 |
+// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz and on change        | camera_rate_hz while looking and joining, driving_camera_rate_hz while driving to look, in_line_camera_rate_hz in line; else 0 |
 //
 // Parameters (docs/components/stand_in_line.md): paper_mode (false), personal_space_file
 // ("personal_space.yaml", relative to config/), max_speed_mps (0.20), max_omega_radps (0.6),
 // observe_offset_m (1.5), observe_side (0 = the robot's side), look_frames (3), join_fraction
-// (0.5), stall_s (12), answer_wait_s (8), control_rate_hz (10), pose_timeout_s (5),
-// camera_rate_hz (100: as fast as the camera goes), in_line_camera_rate_hz (2).
+// (0.5), stall_s (12), answer_wait_s (8), front_reaction_s (3), control_rate_hz (10), pose_timeout_s (5),
+// camera_rate_hz (100: as fast as the camera goes), driving_camera_rate_hz (2),
+// in_line_camera_rate_hz (2).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -100,6 +101,9 @@ class StandInLine final : public lineup::Component {
     c.stall_s = p.get_in_range<double>("stall_s", 12.0, 1.0, 600.0,
                                        "the one in front still this long while the line ahead moved: ask, s");
     c.answer_wait_s = p.get_in_range<double>("answer_wait_s", 8.0, 0.0, 600.0, "wait after asking, s");
+    c.front_reaction_s = p.get_in_range<double>(
+        "front_reaction_s", 3.0, 0.0, 60.0,
+        "the one ahead counts as moved on only this long after the one in front last moved, s");
     const double rate_hz = p.get_in_range<double>("control_rate_hz", 10.0, 1.0, 100.0, "control and cmd_vel rate, Hz");
     pose_timeout_s_ = p.get_in_range<double>("pose_timeout_s", 5.0, 0.5, 600.0, "no nav/pose this long: the task fails, s");
     const auto ps_file = p.get<std::string>("personal_space_file", "personal_space.yaml",
@@ -118,6 +122,9 @@ class StandInLine final : public lineup::Component {
     period_s_ = 1.0 / rate_hz;
     camera_rate_hz_ = p.get_in_range<double>("camera_rate_hz", 100.0, 0.0, 1000.0,
                                              "stereo pairs asked for while the line is looked at (camera/stereo/demand), Hz");
+    driving_camera_rate_hz_ = p.get_in_range<double>(
+        "driving_camera_rate_hz", 2.0, 0.0, 1000.0,
+        "stereo pairs asked for while driving to the observation point or down the line between looks, Hz");
     in_line_camera_rate_hz_ = p.get_in_range<double>(
         "in_line_camera_rate_hz", 2.0, 0.0, 1000.0,
         "stereo pairs asked for while waiting in line, Hz (the one in front is followed by laser and sonar)");
@@ -200,13 +207,25 @@ class StandInLine final : public lineup::Component {
   }
 
  private:
-  // The camera is needed while the line is looked at: finding its end and joining (every pair),
-  // and, less often, in line (whether the one in front is in line, who leaves ahead).
+  // The camera is needed while the line is looked at: every pair while a look counts frames and
+  // while joining (the spot is watched), fewer while driving to the next look (people in the way)
+  // and in line (whether the one in front is in line, who leaves ahead); none otherwise.
+  double wanted_camera_rate_hz() const {
+    switch (behavior_->state()) {
+      case line::State::kApproaching:
+      case line::State::kSearching:
+        return behavior_->looking() ? camera_rate_hz_ : driving_camera_rate_hz_;
+      case line::State::kJoining:
+        return camera_rate_hz_;
+      case line::State::kInLine:
+        return in_line_camera_rate_hz_;
+      default:
+        return 0.0;
+    }
+  }
   void publish_demand() {
-    const line::State st = behavior_->state();
-    const bool looking = st == line::State::kApproaching || st == line::State::kSearching ||
-                         st == line::State::kJoining;
-    const double rate_hz = looking ? camera_rate_hz_ : st == line::State::kInLine ? in_line_camera_rate_hz_ : 0.0;
+    const double rate_hz = wanted_camera_rate_hz();
+    demanded_hz_ = rate_hz;
     msg::CameraDemand d;
     lineup::stamp(d.header(), ctx_->now(), demand_seq_++, "base");
     d.requester("stand_in_line");
@@ -301,6 +320,7 @@ class StandInLine final : public lineup::Component {
     if (c.drive) send_velocity(c.v_mps, c.omega_radps);
     if (c.head_pan_rad) point_head(*c.head_pan_rad, now);
     if (c.say) say(*c.say);
+    if (wanted_camera_rate_hz() != demanded_hz_) publish_demand();  // at once: a look needs its frames
     if (behavior_->state() != last_state_ || behavior_->detail() != last_detail_) {
       ctx_->log().info("{}: {}", line::to_string(behavior_->state()), behavior_->detail());
       last_state_ = behavior_->state();
@@ -416,6 +436,8 @@ class StandInLine final : public lineup::Component {
   lineup::Publisher<msg::CameraDemand> demand_pub_;
   double camera_rate_hz_ = 100.0;
   double in_line_camera_rate_hz_ = 2.0;
+  double driving_camera_rate_hz_ = 2.0;
+  double demanded_hz_ = -1.0;  // the rate last published
   std::uint64_t demand_seq_ = 0;
 };
 
