@@ -362,16 +362,23 @@ TEST_CASE("behaviour in line: legs are not the counter", "[behavior][counter]") 
   CHECK(rig.b.state() == State::kInLine);
 }
 
+// In line behind three people (the laser sees their legs), with quick stall settings.
+Rig in_line_behind_three(bool paper) {
+  BehaviorConfig cfg = mode(paper);
+  cfg.stall_s = 5.0;
+  cfg.answer_wait_s = 4.0;
+  Rig rig = beside_line(cfg, 3);
+  rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+  REQUIRE(rig.run_until_state(State::kInLine, 200.0));
+  return rig;
+}
+
 TEST_CASE("behaviour in line: asks the one in front who stays still while the line moves on",
           "[behavior][bystander]") {
   for (bool paper : {false, true}) {
     INFO("paper_mode " << paper);
-    BehaviorConfig cfg = mode(paper);
-    cfg.stall_s = 5.0;
-    cfg.answer_wait_s = 4.0;
-    Rig rig = beside_line(cfg, 3);
-    rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
-    REQUIRE(rig.run_until_state(State::kInLine, 200.0));
+    Rig rig = in_line_behind_three(paper);
+    const BehaviorConfig& cfg = rig.b.config();
     const double x0 = rig.robot.x_m;
     CHECK(x0 == Approx(-2.45).margin(0.1));
     // A while later (longer than front_reaction_s: they all stood still meanwhile) the head is
@@ -404,13 +411,8 @@ TEST_CASE("behaviour in line: asks the one in front who stays still while the li
 TEST_CASE("behaviour in line: the one in front moving up with the line is not asked", "[behavior][bystander]") {
   // As above, but the one in front steps up too, in the same moment as the one ahead of them:
   // a person who moves with the line is in it, even if they leave a gap.
-  BehaviorConfig cfg = mode(false);
-  cfg.stall_s = 5.0;
-  cfg.answer_wait_s = 4.0;
-  Rig rig = beside_line(cfg, 3);
-  rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
-  REQUIRE(rig.run_until_state(State::kInLine, 200.0));
-  rig.run_until([] { return false; }, cfg.front_reaction_s + 1.0);
+  Rig rig = in_line_behind_three(false);
+  rig.run_until([] { return false; }, rig.b.config().front_reaction_s + 1.0);
   rig.people[0].pose = {1.0, 2.0, 0.0};
   rig.people[1].pose = {0.0, 0.45, 0.0};
   rig.people[2].pose.x_m += 0.25;

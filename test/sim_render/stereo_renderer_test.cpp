@@ -212,29 +212,40 @@ TEST_CASE("same inputs give identical images; threads do not change them", "[ren
   CHECK(reuse.left.data == f1.left.data);
 }
 
-TEST_CASE("the background cache gives the same images as rendering from scratch", "[renderer][cache]") {
-  // The cameras stand still while people walk, leave the view and come back; then the head
-  // pans. Every frame of the caching renderer must equal a fresh renderer's, bit for bit.
-  OccupancyMap map = lr::test::room_map(8.0, 8.0, -2.0, -4.0);
-  lr::test::fill(map, 5.0, -1.0, 5.3, 1.0);
-  const lr::StaticScene scene(map, {lr::Box{{3.5, -1.2, 0.3}, 1.0, 0.5, 1.0, 7}});
+// A caching renderer beside fresh ones: render() checks that every frame of the first equals a
+// fresh render bit for bit, and returns how many pixels the caching one traced.
+struct CacheCheck {
+  const lr::StaticScene& scene;
   lr::StereoCameraConfig cfg = lr::StereoCameraConfig{}.scaled(0.5);
-  lr::StereoCameraConfig uncached = cfg;
-  uncached.background_cache = false;
-  lr::StereoRenderer cached(cfg);
-  const Pose2 robot{0.1, 0.0, 0.05};
-  lineup::sim::render::HeadState head{0.1, 0.05};
+  lr::StereoRenderer cached{cfg};
+  Pose2 robot{0.1, 0.0, 0.05};
   int frame = 0;
-  auto check = [&](const std::vector<Person>& people) {
+  std::size_t all_px() const { return 2 * static_cast<std::size_t>(cfg.width_px) * cfg.height_px; }
+  std::size_t render(const std::vector<Person>& people, const lineup::sim::render::HeadState& head) {
     INFO("frame " << frame);
+    lr::StereoCameraConfig uncached = cfg;
+    uncached.background_cache = false;
     const lr::StereoFrame a = cached.render(scene, people, robot, head, 50 + frame);
     const lr::StereoFrame b = lr::StereoRenderer(uncached).render(scene, people, robot, head, 50 + frame);
     CHECK(a.left.data == b.left.data);
     CHECK(a.right.data == b.right.data);
     CHECK(a.depth.data == b.depth.data);
     CHECK(a.labels.data == b.labels.data);
+    CHECK(b.traced_px == all_px());
     ++frame;
-  };
+    return a.traced_px;
+  }
+};
+
+TEST_CASE("the background cache gives the same images as rendering from scratch", "[renderer][cache]") {
+  // The cameras stand still while people walk, leave the view and come back; then the head
+  // pans. Every frame of the caching renderer must equal a fresh renderer's, bit for bit.
+  OccupancyMap map = lr::test::room_map(8.0, 8.0, -2.0, -4.0);
+  lr::test::fill(map, 5.0, -1.0, 5.3, 1.0);
+  const lr::StaticScene scene(map, {lr::Box{{3.5, -1.2, 0.3}, 1.0, 0.5, 1.0, 7}});
+  CacheCheck cc{scene};
+  lineup::sim::render::HeadState head{0.1, 0.05};
+  auto check = [&](const std::vector<Person>& people) { cc.render(people, head); };
   for (double x = 1.5; x <= 4.0; x += 0.5) check({lr::test::person(1, x, 0.4 - 0.2 * x, 1.0 + x, 11)});
   check({});  // everyone gone: what people covered must come back as background
   check({lr::test::person(2, 2.5, -0.3, 0.0, 12), lr::test::person(3, 3.2, 0.6, 2.0, 13)});
@@ -249,26 +260,10 @@ TEST_CASE("people who stand still are not traced again, and the images stay exac
   // compared with a fresh renderer's, bit for bit.
   OccupancyMap map = lr::test::room_map(8.0, 8.0, -2.0, -4.0);
   const lr::StaticScene scene(map, {lr::Box{{3.5, -1.2, 0.3}, 1.0, 0.5, 1.0, 7}});
-  lr::StereoCameraConfig cfg = lr::StereoCameraConfig{}.scaled(0.5);
-  lr::StereoCameraConfig uncached = cfg;
-  uncached.background_cache = false;
-  lr::StereoRenderer cached(cfg);
-  const Pose2 robot{0.1, 0.0, 0.05};
+  CacheCheck cc{scene};
   const lineup::sim::render::HeadState head{0.0, 0.05};
-  const std::size_t all_px = 2 * static_cast<std::size_t>(cfg.width_px) * cfg.height_px;
-  int frame = 0;
-  auto render = [&](const std::vector<Person>& people) {
-    INFO("frame " << frame);
-    lr::StereoFrame a = cached.render(scene, people, robot, head, 70 + frame);
-    const lr::StereoFrame b = lr::StereoRenderer(uncached).render(scene, people, robot, head, 70 + frame);
-    CHECK(a.left.data == b.left.data);
-    CHECK(a.right.data == b.right.data);
-    CHECK(a.depth.data == b.depth.data);
-    CHECK(a.labels.data == b.labels.data);
-    CHECK(b.traced_px == all_px);
-    ++frame;
-    return a.traced_px;
-  };
+  const std::size_t all_px = cc.all_px();
+  auto render = [&](const std::vector<Person>& people) { return cc.render(people, head); };
   // Two people, the second partly behind the first.
   std::vector<Person> line{lr::test::person(1, 2.0, 0.1, 0.0, 11), lr::test::person(2, 2.8, 0.25, 0.0, 12)};
   CHECK(render(line) == all_px);
