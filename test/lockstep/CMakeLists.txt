@@ -12,7 +12,8 @@ target_include_directories(lineup_quiescence_tests PRIVATE ${CMAKE_CURRENT_SOURC
 # The end-to-end determinism check is NOT in ctest: its two traces still differ now and then
 # (docs/components/simulator.md, "Lockstep"). Run it by hand:
 #   LINEUP_DOMAIN=202 test/lockstep/lockstep_determinism.sh build/apps/lineup_host/lineup_host \
-#     build/apps/lineup/lineup test/lockstep/scenarios/wander.yaml [loaded]
+#     build/apps/lineup/lineup $PWD/test/lockstep/scenarios/wander.yaml [loaded]   (absolute: a
+#     relative scenario path is taken against config/)
 add_custom_target(lineup_lockstep_fixtures ALL DEPENDS fixture_lockstep_wanderer)
 
 # Traces from the host: trace_dir gives the CSV and PNG when the host stops on SIGINT.
