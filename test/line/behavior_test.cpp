@@ -421,6 +421,22 @@ TEST_CASE("behaviour in line: the one in front moving up with the line is not as
   CHECK(rig.b.state() == State::kInLine);
 }
 
+TEST_CASE("behaviour in line: straight behind a line, the hidden ones ahead are not taken for gone",
+          "[behavior][occlusion]") {
+  // Four people in a straight line, nobody moving: from behind the last, the camera sees only
+  // them. Not seen is not gone: the point of service is not "free", nobody is asked.
+  BehaviorConfig cfg = mode(false);
+  cfg.stall_s = 5.0;
+  cfg.answer_wait_s = 4.0;
+  Rig rig = beside_line(cfg, 4);
+  rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+  REQUIRE(rig.run_until_state(State::kInLine, 300.0));
+  REQUIRE(std::abs(rig.robot.y_m) < 0.1);  // on the line's axis
+  rig.run_until([] { return false; }, 40.0);
+  CHECK(rig.said.empty());
+  CHECK(rig.b.state() == State::kInLine);
+}
+
 TEST_CASE("behaviour: cancel stops at once", "[behavior]") {
   Rig rig(mode(false), {-4.0, -3.0, 0.0});
   rig.b.start(kPos, 0.0);

@@ -563,8 +563,16 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
       const Spacing g = chain_spacing(ps_, ahead->person.pose, front_pose);
       line_left_them = norm(position(ahead->person.pose) - f_M) > g.farthest_m + rules_.spacing_tolerance_m;
     } else if (!ahead) {
-      // Nobody seen ahead of them and the point of service is free, yet they stay.
-      line_left_them = f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m;
+      // Nobody seen ahead of them and the point of service is free, yet they stay. Only when the
+      // point of service can be seen past them: straight behind someone, whoever stands ahead of
+      // them is hidden, and not seen is not gone (seed 6020: a line of four, straight).
+      const Vec2 cam = position(X_MR);
+      const double d_front = norm(f_M - cam);
+      const bool hidden_by_front =
+          norm(position(pos_) - cam) > d_front + kOccluderGapM &&
+          std::abs(wrap_angle(heading(cam, position(pos_)) - heading(cam, f_M))) <
+              std::atan2(kOccluderHalfWidthM, std::max(d_front, 0.1));
+      line_left_them = !hidden_by_front && f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m;
     }
     if (line_left_them && now_s - *front_still_since_s_ > cfg_.stall_s) {
       if (!asked_s_) {
