@@ -7,7 +7,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <thread>
 #include <string>
 #include <vector>
 
@@ -191,7 +190,8 @@ TEST_CASE("over DDS: after a bump the errand clears the base's stop once the pan
     const auto st = peers.statuses();
     return !st.empty() && st.back().detail().to_string().rfind("bump 1 of at most 3", 0) == 0;
   }));
-  std::this_thread::sleep_for(2500ms);  // pressed all along: the stop must stay
+  // Pressed all along: no clear may come within 2.5 s (longer than bump_release_s).
+  CHECK_FALSE(eventually([&] { return clears.load() > 0; }, 2500ms));
   publish(true, true);
   CHECK(clears.load() == 0);
   publish(true, false);  // released: cleared after bump_release_s (2 s)

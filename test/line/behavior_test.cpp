@@ -362,14 +362,14 @@ TEST_CASE("behaviour in line: legs are not the counter", "[behavior][counter]") 
   CHECK(rig.b.state() == State::kInLine);
 }
 
-// In line behind three people (the laser sees their legs), with quick stall settings.
-Rig in_line_behind_three(bool paper) {
+// In line behind n people (the laser sees their legs), with quick stall settings.
+Rig in_line_behind(int n, bool paper, double max_s = 200.0) {
   BehaviorConfig cfg = mode(paper);
   cfg.stall_s = 5.0;
   cfg.answer_wait_s = 4.0;
-  Rig rig = beside_line(cfg, 3);
+  Rig rig = beside_line(cfg, n);
   rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
-  REQUIRE(rig.run_until_state(State::kInLine, 200.0));
+  REQUIRE(rig.run_until_state(State::kInLine, max_s));
   return rig;
 }
 
@@ -377,7 +377,7 @@ TEST_CASE("behaviour in line: asks the one in front who stays still while the li
           "[behavior][bystander]") {
   for (bool paper : {false, true}) {
     INFO("paper_mode " << paper);
-    Rig rig = in_line_behind_three(paper);
+    Rig rig = in_line_behind(3, paper);
     const BehaviorConfig& cfg = rig.b.config();
     const double x0 = rig.robot.x_m;
     CHECK(x0 == Approx(-2.45).margin(0.1));
@@ -411,7 +411,7 @@ TEST_CASE("behaviour in line: asks the one in front who stays still while the li
 TEST_CASE("behaviour in line: the one in front moving up with the line is not asked", "[behavior][bystander]") {
   // As above, but the one in front steps up too, in the same moment as the one ahead of them:
   // a person who moves with the line is in it, even if they leave a gap.
-  Rig rig = in_line_behind_three(false);
+  Rig rig = in_line_behind(3, false);
   rig.run_until([] { return false; }, rig.b.config().front_reaction_s + 1.0);
   rig.people[0].pose = {1.0, 2.0, 0.0};
   rig.people[1].pose = {0.0, 0.45, 0.0};
@@ -425,12 +425,7 @@ TEST_CASE("behaviour in line: straight behind a line, the hidden ones ahead are 
           "[behavior][occlusion]") {
   // Four people in a straight line, nobody moving: from behind the last, the camera sees only
   // them. Not seen is not gone: the point of service is not "free", nobody is asked.
-  BehaviorConfig cfg = mode(false);
-  cfg.stall_s = 5.0;
-  cfg.answer_wait_s = 4.0;
-  Rig rig = beside_line(cfg, 4);
-  rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
-  REQUIRE(rig.run_until_state(State::kInLine, 300.0));
+  Rig rig = in_line_behind(4, false, 300.0);
   REQUIRE(std::abs(rig.robot.y_m) < 0.1);  // on the line's axis
   rig.run_until([] { return false; }, 40.0);
   CHECK(rig.said.empty());

@@ -14,6 +14,14 @@ constexpr double kTrackGateM = 0.45;    // a detection this close to a track is 
 constexpr double kMovedM = 0.2;         // a track that shifts this far has moved
 constexpr double kOccluderHalfWidthM = 0.35;  // a person hides what is behind them this far to each side
 constexpr double kOccluderGapM = 0.25;        // ... when nearer the camera by at least this
+
+// Whether someone standing at `q` hides the point `p` from a camera at `cam`.
+bool hides(const Vec2& cam, const Vec2& q, const Vec2& p) {
+  const double d = norm(p - cam);
+  const double dq = norm(q - cam);
+  if (dq >= d - kOccluderGapM || dq < 0.1) return false;
+  return std::abs(wrap_angle(heading(cam, q) - heading(cam, p))) < std::atan2(kOccluderHalfWidthM, dq);
+}
 constexpr const char* kAskText = "Excuse me, are you in line?";
 
 double clamp_abs(double v, double m) { return std::clamp(v, -m, m); }
@@ -176,14 +184,7 @@ void Behavior::on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad,
   }
   const Vec2 cam = position(X_MR);
   auto hidden = [&](const Vec2& p) {
-    const double d = norm(p - cam);
-    const double b = heading(cam, p);
-    for (const Vec2& q : seen_M) {
-      const double dq = norm(q - cam);
-      if (dq >= d - kOccluderGapM || dq < 0.1) continue;
-      if (std::abs(wrap_angle(heading(cam, q) - b)) < std::atan2(kOccluderHalfWidthM, dq)) return true;
-    }
-    return false;
+    return std::any_of(seen_M.begin(), seen_M.end(), [&](const Vec2& q) { return hides(cam, q, p); });
   };
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     if (matched[i]) continue;
@@ -566,13 +567,8 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
       // Nobody seen ahead of them and the point of service is free, yet they stay. Only when the
       // point of service can be seen past them: straight behind someone, whoever stands ahead of
       // them is hidden, and not seen is not gone (seed 6020: a line of four, straight).
-      const Vec2 cam = position(X_MR);
-      const double d_front = norm(f_M - cam);
-      const bool hidden_by_front =
-          norm(position(pos_) - cam) > d_front + kOccluderGapM &&
-          std::abs(wrap_angle(heading(cam, position(pos_)) - heading(cam, f_M))) <
-              std::atan2(kOccluderHalfWidthM, std::max(d_front, 0.1));
-      line_left_them = !hidden_by_front && f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m;
+      line_left_them = !hides(position(X_MR), f_M, position(pos_)) &&
+                       f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m;
     }
     if (line_left_them && now_s - *front_still_since_s_ > cfg_.stall_s) {
       if (!asked_s_) {

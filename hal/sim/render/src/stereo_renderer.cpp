@@ -671,7 +671,9 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
     }
     const std::size_t idx = row0 + static_cast<std::size_t>(u);
     std::uint64_t sig = 0;
-    for (const PersonGeom* g : pix.people) sig = mix64(sig ^ g->key);
+    if (bg) {
+      for (const PersonGeom* g : pix.people) sig = mix64(sig ^ g->key);
+    }
     if (bg && bg->valid[cam][idx] && bg->sig[cam][idx] == sig) {
       float grey = bg->grey[cam][idx];
       if (cam == 0) {
