@@ -10,10 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -100,21 +98,6 @@ Geometry geometry_of(const DetectOptions& o) {
   if (height) g.level.height_m = *height;
   if (tilt_deg) g.level.tilt_rad = *tilt_deg * kPi / 180.0;
   return g;
-}
-
-pd::DetectorConfig config_of(const std::string& params_file) {
-  if (params_file.empty()) return {};
-  std::ifstream in(params_file);
-  if (!in) throw std::runtime_error(params_file + ": cannot be read");
-  std::stringstream text;
-  text << in.rdbuf();
-  lineup::Parameters p(params_file, text.str());
-  pd::DetectorConfig c = pd::detector_config_from(p);
-  // The component's other keys are accepted (a deployment's parameter map can be reused).
-  (void)pd::head_mount_from(p);
-  (void)pd::tracker_config_from(p);
-  p.check_all_declared();
-  return c;
 }
 
 cv::Mat read_mono(const std::string& path) {
@@ -332,7 +315,7 @@ int run_detect(const DetectOptions& o) {
                  "--baseline-m): using the simulated camera's %.1f px, %.3f m\n",
                  geo.stereo.focal_px, geo.stereo.baseline_m);
   }
-  const pd::DetectorConfig config = config_of(o.params);
+  const pd::DetectorConfig config = pd::detector_config_from_file(o.params);
   const cv::Mat left = read_mono(o.left);
   const cv::Mat right = read_mono(o.right);
   pd::PeopleDetector detector(config);

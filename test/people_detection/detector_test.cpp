@@ -432,3 +432,44 @@ TEST_CASE("a tall person at 1.5 m with the head just in view is kept", "[people_
   REQUIRE(d != nullptr);
   CHECK(d->height_m == Approx(1.88).margin(0.06));
 }
+
+TEST_CASE("front and back of a deep chest seen at an angle", "[people_detection]") {
+  // A chest 0.32 m deep (the fixed ellipse assumes 0.24): the Hough centre sits 4 cm too near
+  // the camera, so the head seems to stand back from it, as in a back view. Weighting the head's
+  // offset by where it is measured best (across the line of sight, from the silhouette) and the
+  // face's step out from the neck make most of the views 45 degrees off the front fronts again.
+  // Equal weights and no neck step (the detector before): 5 of these 8 right; the defaults: 7.
+  pd::DetectorConfig equal;
+  equal.facing_hough_lateral_weight = equal.facing_hough_depth_weight = 1.0;
+  equal.facing_silhouette_lateral_weight = equal.facing_silhouette_depth_weight = 1.0;
+  equal.facing_neck_weight = 0.0;
+  int right_default = 0, right_equal = 0, total = 0;
+  for (int variant = 0; variant < 2; ++variant) {
+    Fixture fx;
+    if (variant == 1) fx.detector = pd::PeopleDetector(equal);
+    int& right = variant == 0 ? right_default : right_equal;
+    std::uint32_t seed = 40;
+    for (double dist : {1.5, 2.5}) {
+      for (double view_deg : {45.0, -45.0, 135.0, -135.0}) {  // 0: faces the camera
+        Person p = lr::test::person(1, dist, 0.0, kPi + view_deg * kPi / 180.0, seed++);
+        p.body.height_m = 1.75;
+        p.body.shoulder_width_m = 0.50;
+        p.body.chest_depth_m = 0.32;
+        p.body.head_radius_m = 0.098;
+        const auto res = fx.run({p}, seed);
+        check_finite(res);
+        const Truth t = truth_of(p, fx.frame);
+        const pd::Detection* d = match(res, t);
+        REQUIRE(d != nullptr);
+        if (variant == 0) ++total;
+        right += d->facing != pd::Facing::kUnknown && (d->facing == pd::Facing::kFront) == t.front;
+        std::printf("[detect] deep chest (%s) dist %.1f view %+4.0f: facing %s (truth %s), orientation error %.0f deg\n",
+                    variant == 0 ? "defaults" : "equal weights", dist, view_deg,
+                    d->facing == pd::Facing::kFront ? "front" : "back", t.front ? "front" : "back",
+                    angle_error(d->orientation_rad, t.orientation_rad) * 180 / kPi);
+      }
+    }
+  }
+  CHECK(right_default >= total - 1);
+  CHECK(right_default > right_equal);
+}

@@ -24,6 +24,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include <lineup/people_detection/detector_params.hpp>
+
 #include "bench_people.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
 #include "pcl_people.hpp"
@@ -149,7 +151,12 @@ int main(int argc, char** argv) {
   app.add_option("--trials", trials, "trials per shape and pose")->check(CLI::Range(1, 1000));
   app.add_option("--empty-frames", empty_frames, "frames of empty rooms with furniture")
       ->check(CLI::Range(0, 100000));
-  app.add_option("--matcher", matcher, "disparity configuration (see lineup_bench_detection_speed)");
+  CLI::Option* matcher_opt =
+      app.add_option("--matcher", matcher, "disparity configuration (see lineup_bench_detection_speed)");
+  std::string params_file;
+  app.add_option("--params", params_file,
+                 "detector parameters, a YAML map with the people_detector component's keys "
+                 "(--matcher, when given too, replaces its disparity settings)");
   app.add_flag("--no-pcl", no_pcl, "skip PCL's people module");
   app.add_flag("--quick", quick, "smoke run: a tiny grid");
   CLI11_PARSE(app, argc, argv);
@@ -169,7 +176,13 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   pd::DetectorConfig config;
-  if (!det::apply_matcher_name(matcher, config.disparity)) {
+  try {
+    config = pd::detector_config_from_file(params_file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "--params: %s\n", e.what());
+    return 2;
+  }
+  if ((params_file.empty() || matcher_opt->count() > 0) && !det::apply_matcher_name(matcher, config.disparity)) {
     std::fprintf(stderr, "--matcher: unknown configuration '%s'\n", matcher.c_str());
     return 2;
   }
@@ -264,6 +277,11 @@ int main(int argc, char** argv) {
   {
     std::ofstream csv(out_dir + "/empty.csv");
     csv << "frame,boxes,detections,pcl_detections\n";
+    // Every false person with its shape measurements and the box nearest to it.
+    std::ofstream fcsv(out_dir + "/false_persons.csv");
+    fcsv << "frame,det_x_m,det_z_m,height_m,head_width_m,neck_width_m,chest_width_m,chest_score,"
+            "head_found,head_score,cluster_cells,confidence,box_length_m,box_depth_m,box_height_m,"
+            "box_distance_m,box_yaw_to_view_deg,box_offset_m\n";
     det::Rng rng(424242);
     for (int i = 0; i < empty_frames; ++i) {
       Pose2 robot;
@@ -274,6 +292,31 @@ int main(int argc, char** argv) {
       const pd::DetectionResult res = detector.detect(disp, in.geometry, in.level);
       int pcl_n = 0;
       if (!no_pcl) pcl_n = static_cast<int>(pcl.detect(disp, in.geometry, in.level).people.size());
+      for (const pd::Detection& d : res.people) {
+        // The level frame: x right, z forward (the camera sits on the robot's origin here).
+        const lineup::sim::Vec2 p = lineup::geom::to_world(robot, {d.z_m, -d.x_m});
+        const lr::Box* best = nullptr;
+        double best_m = 1e9;
+        for (const lr::Box& b : scene.boxes()) {
+          const double m = lineup::geom::norm(lineup::geom::position(b.pose) - p);
+          if (m < best_m) {
+            best_m = m;
+            best = &b;
+          }
+        }
+        fcsv << i << ',' << d.x_m << ',' << d.z_m << ',' << d.height_m << ',' << d.head_width_m << ','
+             << d.neck_width_m << ',' << d.chest_width_m << ',' << d.chest.score << ',' << d.head.found
+             << ',' << d.head.score << ',' << d.cluster_cells << ',' << d.confidence;
+        if (best) {
+          const double view = lineup::geom::heading_to(lineup::geom::position(robot), lineup::geom::position(best->pose));
+          fcsv << ',' << best->length_m << ',' << best->depth_m << ',' << best->height_m << ','
+               << lineup::geom::norm(lineup::geom::position(best->pose) - lineup::geom::position(robot)) << ','
+               << lineup::geom::wrap_angle(best->pose.theta_rad - view) * kDeg << ',' << best_m;
+        } else {
+          fcsv << ",,,,,,";
+        }
+        fcsv << '\n';
+      }
       empty_false += static_cast<int>(res.people.size());
       empty_pcl_false += pcl_n;
       csv << i << ',' << scene.boxes().size() << ',' << res.people.size() << ',' << pcl_n << '\n';
@@ -287,7 +330,8 @@ int main(int argc, char** argv) {
            "truth_orientation_deg,truth_view_cos,in_view,detected,detections,false_persons,det_x_m,"
            "det_z_m,depth_err_m,horiz_err_m,pos_err_m,orient_err_deg,facing,truth_facing,"
            "facing_right,confidence,pcl_detected,pcl_x_m,pcl_z_m,pcl_err_m,pcl_false,"
-           "cpu_disparity_ms,cpu_ours_ms,cpu_pcl_ms\n";
+           "cpu_disparity_ms,cpu_ours_ms,cpu_pcl_ms,height_m,head_width_m,neck_width_m,chest_width_m,"
+           "chest_score,head_found,head_score,cluster_cells,head_offset_hough_m,head_offset_silhouette_m\n";
     for (const Trial& t : all) {
       csv << t.shape << ',' << det::kShapes[static_cast<std::size_t>(t.shape)].name << ','
           << t.trial << ',' << t.distance_m << ',' << t.offset << ',' << t.lateral_m << ','
@@ -299,7 +343,10 @@ int main(int argc, char** argv) {
           << (t.truth.front ? "front" : "back") << ',' << t.facing_right << ','
           << t.d.confidence << ',' << t.pcl_detected << ',' << t.pcl_x_m << ',' << t.pcl_z_m
           << ',' << t.pcl_err_m << ',' << t.pcl_false << ',' << t.cpu_disparity_ms << ','
-          << t.cpu_ours_ms << ',' << t.cpu_pcl_ms << '\n';
+          << t.cpu_ours_ms << ',' << t.cpu_pcl_ms << ',' << t.d.height_m << ',' << t.d.head_width_m
+          << ',' << t.d.neck_width_m << ',' << t.d.chest_width_m << ',' << t.d.chest.score << ','
+          << t.d.head.found << ',' << t.d.head.score << ',' << t.d.cluster_cells << ','
+          << t.d.head_offset_hough_m << ',' << t.d.head_offset_silhouette_m << '\n';
     }
   }
 

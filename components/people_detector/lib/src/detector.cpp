@@ -387,6 +387,18 @@ void DetectorConfig::validate() const {
               facing_chest_band_m <= 0.3,
           "facing_chest_band_m", "0..0.3 m");
   require(finite_positive(facing_full_offset_m), "facing_full_offset_m", "> 0 m");
+  for (const auto& [w, name] : {std::pair{facing_hough_lateral_weight, "facing_hough_lateral_weight"},
+                                std::pair{facing_hough_depth_weight, "facing_hough_depth_weight"},
+                                std::pair{facing_silhouette_lateral_weight, "facing_silhouette_lateral_weight"},
+                                std::pair{facing_silhouette_depth_weight, "facing_silhouette_depth_weight"}}) {
+    require(std::isfinite(w) && w >= 0.0 && w <= 100.0, name, "0..100");
+  }
+  require(std::isfinite(facing_neck_step_m) && std::abs(facing_neck_step_m) <= 0.2, "facing_neck_step_m",
+          "-0.2..0.2 m");
+  require(std::isfinite(facing_neck_weight) && facing_neck_weight >= 0.0 && facing_neck_weight <= 100.0,
+          "facing_neck_weight", "0..100");
+  require(facing_hough_lateral_weight + facing_hough_depth_weight > 0.0, "facing_hough_lateral_weight",
+          "the Hough weights must not both be 0");
   require(top_margin_px >= 0 && top_margin_px <= 1000, "top_margin_px", "0..1000 px");
 }
 
@@ -413,6 +425,7 @@ struct PeopleDetector::Impl {
   std::vector<std::uint8_t> block_check;   // clustering: 1 = far links needed in this block
   std::vector<int> col_top;                // per cluster and column: the highest row, -1 none
   std::vector<float> top_depths;           // body levels: depths of a cluster's top row
+  std::vector<float> near_scratch;         // body levels: depths of a few rows of a cluster
   struct Row {
     int min_ix = std::numeric_limits<int>::max();
     int max_ix = -1;
@@ -1008,6 +1021,27 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     mz = sz / n;
     return true;
   };
+  // The depth of a surface facing the camera: the mean of the nearest quarter of the cluster's
+  // cells in rows ih0..ih1 (0 when there are none).
+  auto near_depth = [&](int k, int ih0, int ih1) {
+    near_scratch.clear();
+    for (int ih = std::max(0, ih0); ih <= std::min(nh - 1, ih1); ++ih) {
+      const Row& r = row_of(k, ih);
+      for (int ix = r.min_ix; ix <= r.max_ix; ++ix) {
+        const auto i = static_cast<std::size_t>(idx(ix, ih));
+        if (map[i] > 0.0f && label[i] == k) near_scratch.push_back(map[i]);
+      }
+    }
+    if (near_scratch.empty()) return 0.0;
+    const std::size_t n = std::max<std::size_t>(1, near_scratch.size() / 4);
+    std::nth_element(near_scratch.begin(), near_scratch.begin() + static_cast<std::ptrdiff_t>(n - 1),
+                     near_scratch.end());
+    double sum = 0.0;
+    for (std::size_t j = 0; j < n; ++j) {
+      sum += near_scratch[j];
+    }
+    return sum / static_cast<double>(n);
+  };
   for (int k = 0; k < n_clusters; ++k) {
     t = Clock::now();
     int top = -1;
@@ -1065,10 +1099,10 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const double chest_w = (sx1 - sx0) + cell;
     const double neck_w = best_w * cell;
     if (neck_w > c.max_neck_to_chest_width * chest_w) continue;
+    double head_w = std::numeric_limits<double>::infinity();
     if (static_cast<int>(head_pts.size()) >= c.min_head_points) {
       // The head's width: the narrowest row from head_width_below_nose_m below the nose level
       // up to it (below a hat's brim).
-      double head_w = std::numeric_limits<double>::infinity();
       const int nose = static_cast<int>(std::floor((nose_h - c.min_height_m) / cell));
       const int head_from = std::max(
           neck + 1, nose - static_cast<int>(std::lround(c.head_width_below_nose_m / cell)));
@@ -1106,21 +1140,56 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     if (head.ok) {
       det.head = {true, head.x, head.z, c.head_radius_m, head.score};
       // Two estimates of the head's offset from the chest along the minor axis: the Hough
-      // centres (biased by chests deeper or shallower than chest_semi_minor_m) and the
-      // silhouette midpoints (size-free, noisier at the edges). Their sum picks the sign; the
-      // confidence is full at facing_full_offset_m and halved when the two disagree.
+      // centres (biased in depth by chests deeper or shallower than chest_semi_minor_m) and the
+      // silhouette midpoints (size-free; across the line of sight as sharp as the image's edges,
+      // along it the noisiest depths of all, those at the body's outline). Each is split into
+      // its part across the line of sight and its part along it, weighted by how far each can
+      // be trusted; the weighted sum picks the sign. The confidence is full when that sum says
+      // facing_full_offset_m, and halved when the two estimates disagree.
       const double along_hough = (head.x - chest.x) * fx + (head.z - chest.z) * fz;
       double hmx = 0.0, hmz = 0.0, cmx = 0.0, cmz = 0.0;
       const bool sil = silhouette_mid(k, nose_h, c.facing_head_band_m, hmx, hmz) &&
                        silhouette_mid(k, chest_h, c.facing_chest_band_m, cmx, cmz);
-      const double along_sil = sil ? (hmx - cmx) * fx + (hmz - cmz) * fz : along_hough;
-      const double along = along_hough + along_sil;
+      const double ray_n = std::hypot(chest.x, chest.z);
+      const double rx = ray_n > 1e-9 ? chest.x / ray_n : 0.0;
+      const double rz = ray_n > 1e-9 ? chest.z / ray_n : 1.0;
+      const double f_lat = fx * rz - fz * rx;  // the minor axis across and along the line of sight
+      const double f_dep = fx * rx + fz * rz;
+      auto weighted = [&](double dx, double dz, double w_lat, double w_dep) {
+        return w_lat * (dx * rz - dz * rx) * f_lat + w_dep * (dx * rx + dz * rz) * f_dep;
+      };
+      const double w_hough = weighted(head.x - chest.x, head.z - chest.z, c.facing_hough_lateral_weight,
+                                      c.facing_hough_depth_weight);
+      const double w_sil = sil ? weighted(hmx - cmx, hmz - cmz, c.facing_silhouette_lateral_weight,
+                                          c.facing_silhouette_depth_weight)
+                               : 0.0;
+      const double along_sil = sil ? (hmx - cmx) * fx + (hmz - cmz) * fz : 0.0;
+      // What the weighted sum is for a head offset of 1 m along this axis: its scale.
+      const double scale =
+          (c.facing_hough_lateral_weight + (sil ? c.facing_silhouette_lateral_weight : 0.0)) * f_lat * f_lat +
+          (c.facing_hough_depth_weight + (sil ? c.facing_silhouette_depth_weight : 0.0)) * f_dep * f_dep +
+          c.facing_neck_weight * std::abs(f_dep);
+      const double toward = f_dep < 0.0 ? 1.0 : -1.0;  // the axis as it is points to the camera
+      // The face stands out from the neck towards the camera (~6 cm), the back of the head
+      // hardly (~1 cm): the step between the near surfaces of the nose rows and the neck rows,
+      // less facing_neck_step_m, is evidence for a front view, as far as the axis faces the camera.
+      const int nose_row = static_cast<int>(std::floor((nose_h - c.min_height_m) / cell));
+      const double head_near = near_depth(k, nose_row - 2, nose_row + 2);
+      const double neck_near = near_depth(k, neck - 1, neck + 1);
+      double w_neck = 0.0;
+      if (c.facing_neck_weight > 0.0 && head_near > 0.0 && neck_near > 0.0) {
+        w_neck = toward * c.facing_neck_weight * (neck_near - head_near - c.facing_neck_step_m) * std::abs(f_dep);
+      }
+      const double along = w_hough + w_sil + w_neck;
+      det.head_offset_hough_m = toward * along_hough;
+      det.head_offset_silhouette_m = toward * along_sil;
       if (along < 0.0) {
         fx = -fx;
         fz = -fz;
       }
-      det.facing_confidence = std::clamp(std::abs(along) / c.facing_full_offset_m, 0.0, 1.0);
-      if (along_hough * along_sil < 0.0) det.facing_confidence *= 0.5;
+      const double offset_m = scale > 1e-9 ? std::abs(along) / scale : 0.0;
+      det.facing_confidence = std::clamp(offset_m / c.facing_full_offset_m, 0.0, 1.0);
+      if (sil && w_hough * w_sil < 0.0) det.facing_confidence *= 0.5;
       // Front: the facing direction points towards the camera (at the origin).
       det.facing = (fx * -chest.x + fz * -chest.z) > 0.0 ? Facing::kFront : Facing::kBack;
     }
@@ -1130,6 +1199,9 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const double head_term = head.ok ? 0.5 + 0.5 * std::clamp(head.score, 0.0, 1.0) : 0.5;
     det.confidence = std::clamp(chest.score, 0.0, 1.0) * head_term;
     det.cluster_cells = cells_of[static_cast<std::size_t>(k)];
+    det.head_width_m = std::isfinite(head_w) ? head_w : 0.0;
+    det.neck_width_m = neck_w;
+    det.chest_width_m = chest_w;
     bool finite = true;
     for (double v : {det.x_m, det.z_m, det.p_C_y_m, det.p_C_z_m, det.orientation_rad,
                      det.confidence, det.head.x_m, det.head.z_m}) {

@@ -2,6 +2,8 @@
 
 #include <lineup/core/parameters.hpp>
 
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -125,9 +127,27 @@ DetectorConfig detector_config_from(Parameters& p) {
   c.facing_chest_band_m = p.get_in_range<double>(
       "facing_chest_band_m", c.facing_chest_band_m, 0.0, 0.3,
       "front/back: chest silhouette rows within this of the chest level, m");
+  c.facing_hough_lateral_weight = p.get_in_range<double>(
+      "facing_hough_lateral_weight", c.facing_hough_lateral_weight, 0.0, 100.0,
+      "front/back: weight of the Hough head offset across the line of sight");
+  c.facing_hough_depth_weight = p.get_in_range<double>(
+      "facing_hough_depth_weight", c.facing_hough_depth_weight, 0.0, 100.0,
+      "front/back: weight of the Hough head offset along the line of sight");
+  c.facing_silhouette_lateral_weight = p.get_in_range<double>(
+      "facing_silhouette_lateral_weight", c.facing_silhouette_lateral_weight, 0.0, 100.0,
+      "front/back: weight of the silhouette head offset across the line of sight");
+  c.facing_silhouette_depth_weight = p.get_in_range<double>(
+      "facing_silhouette_depth_weight", c.facing_silhouette_depth_weight, 0.0, 100.0,
+      "front/back: weight of the silhouette head offset along the line of sight");
+  c.facing_neck_step_m = p.get_in_range<double>(
+      "facing_neck_step_m", c.facing_neck_step_m, -0.2, 0.2,
+      "front/back: step from the neck's near surface to the head's that counts for neither, m");
+  c.facing_neck_weight = p.get_in_range<double>(
+      "facing_neck_weight", c.facing_neck_weight, 0.0, 100.0,
+      "front/back: weight of the face-to-neck step (0: not used)");
   c.facing_full_offset_m = p.get_in_range<double>(
       "facing_full_offset_m", c.facing_full_offset_m, 0.001, 1.0,
-      "summed head offset of full facing confidence, m");
+      "head offset (weighted estimate) of full facing confidence, m");
   c.top_margin_px = p.get_in_range<int>("top_margin_px", c.top_margin_px, 0, 1000,
                                         "a person whose top is this near the image top is cut off, px");
   try {
@@ -162,6 +182,20 @@ TrackerConfig tracker_config_from(Parameters& p) {
   t.max_missed = p.get_in_range<int>("track_max_missed", t.max_missed, 0, 1000,
                                      "frames without a detection before a track ends");
   return t;
+}
+
+DetectorConfig detector_config_from_file(const std::string& path) {
+  if (path.empty()) return {};
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  Parameters p(path, text.str());
+  DetectorConfig c = detector_config_from(p);
+  (void)head_mount_from(p);
+  (void)tracker_config_from(p);
+  p.check_all_declared();
+  return c;
 }
 
 }  // namespace lineup::people_detection

@@ -129,11 +129,24 @@ struct DetectorConfig {
   int min_head_points = 5;           // fewer in the nose slice: head not found, facing unknown
   double min_chest_score = 0.25;     // normalised Hough peak (1 = all points on one rim)
   // Front and back: the head's offset from the chest along the minor axis, from the Hough
-  // centres plus from the midpoints of the cluster's outermost cells (the silhouette) over the
+  // centres and from the midpoints of the cluster's outermost cells (the silhouette) over the
   // rows within these of the nose and chest levels.
   double facing_head_band_m = 0.03;
   double facing_chest_band_m = 0.05;
-  double facing_full_offset_m = 0.06;  // summed offset of full facing confidence (2 x 3 cm)
+  // Each offset split across the line of sight (lateral) and along it (depth), weighted: the
+  // silhouette's lateral part is the sharpest (image edges), its depth part the noisiest (depths
+  // at the outline); the Hough centres' depth is biased by the chest's depth. On the reduced
+  // accuracy grid these weights tell front from back in 93 % of views, equal weights in 89 %.
+  double facing_hough_lateral_weight = 1.0;
+  double facing_hough_depth_weight = 1.0;
+  double facing_silhouette_lateral_weight = 4.0;
+  double facing_silhouette_depth_weight = 0.25;
+  // The face stands out from the neck towards the camera (~6 cm), the back of the head hardly
+  // (~1 cm): the step between the near surfaces of the nose and neck rows, less this, counts for
+  // a front view with this weight (times how far the minor axis points at the camera).
+  double facing_neck_step_m = 0.03;
+  double facing_neck_weight = 0.5;
+  double facing_full_offset_m = 0.03;  // head offset (the weighted estimate) of full facing confidence
 
   // Robustness guards.
   int top_margin_px = 3;  // a person whose top projects this close to the image's top edge (or
@@ -213,6 +226,14 @@ struct Detection {
   HeadCircle head;
   double confidence = 0.0;  // 0..1
   int cluster_cells = 0;
+  // Body-shape measurements behind the person checks (row extents in the distance map).
+  double head_width_m = 0.0;   // narrowest row just below the nose level (0: too few head points)
+  double neck_width_m = 0.0;   // the neck row (3-row mean)
+  double chest_width_m = 0.0;  // the chest slice
+  // The head's offset from the chest towards the camera-facing side of the minor axis (> 0: the
+  // head juts towards the camera, a front view), from the Hough centres and from the silhouettes.
+  double head_offset_hough_m = 0.0;
+  double head_offset_silhouette_m = 0.0;
 };
 
 struct StageTimings {
