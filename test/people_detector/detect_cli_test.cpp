@@ -119,7 +119,7 @@ TEST_CASE("lineup detect --json finds the rendered people", "[detect_cli]") {
   const fs::path calib = pr.dir / "calib.yaml", params = pr.dir / "params.yaml";
   std::ofstream(calib) << "focal_px: 500\nbaseline_m: 0.12\ncx_px: 319.5\ncy_px: 239.5\n"
                           "camera_height_m: 1.2\ntilt_deg: 0\n";
-  std::ofstream(params) << "matcher: sgbm\nmax_depth_m: 2.6\n";
+  std::ofstream(params) << "matcher: sgbm\nsgbm_mode: sgbm_3way\nmax_depth_m: 2.6\n";
   const Run r2 = run("detect --left " + pr.left.string() + " --right " + pr.right.string() +
                      " --calib " + calib.string() + " --params " + params.string());
   INFO(r2.out);
@@ -171,5 +171,10 @@ TEST_CASE("lineup detect refuses bad input with a clear message", "[detect_cli]"
     INFO(r3.out);
     CHECK(r3.status == 1);
     CHECK(r3.out.find("max_depht_m") != std::string::npos);
+    std::ofstream(params) << "sgbm_mode: 3way\n";
+    const Run r4 = run("detect" + pair + " --params " + params.string());
+    INFO(r4.out);
+    CHECK(r4.status == 1);
+    CHECK(r4.out.find("'sgbm_mode' must be sgbm, hh, sgbm_3way or hh4") != std::string::npos);
   }
 }

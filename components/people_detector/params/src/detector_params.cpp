@@ -34,6 +34,19 @@ DetectorConfig detector_config_from(Parameters& p) {
   } else {
     p.fail("matcher", "must be sgbm or bm (got '" + matcher + "')");
   }
+  const auto mode = p.get<std::string>("sgbm_mode", "sgbm",
+                                      "StereoSGBM paths: sgbm (5), hh (8), sgbm_3way (3, faster), hh4");
+  if (mode == "sgbm") {
+    d.sgbm_mode = SgbmMode::kSgbm;
+  } else if (mode == "hh") {
+    d.sgbm_mode = SgbmMode::kHh;
+  } else if (mode == "sgbm_3way") {
+    d.sgbm_mode = SgbmMode::kSgbm3Way;
+  } else if (mode == "hh4") {
+    d.sgbm_mode = SgbmMode::kHh4;
+  } else {
+    p.fail("sgbm_mode", "must be sgbm, hh, sgbm_3way or hh4 (got '" + mode + "')");
+  }
   d.num_disparities = p.get_in_range<int>("num_disparities", d.num_disparities, 16, 512,
                                           "disparity search range, px (multiple of 16)");
   d.block_size_px = p.get_in_range<int>("block_size_px", d.block_size_px, 1, 21,
