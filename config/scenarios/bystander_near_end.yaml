@@ -17,3 +17,7 @@ bystanders:
   - {near: last, side: right, offset_m: [0.40, 0.55], along_m: [0.65, 0.80], facing: random}
 service:
   time_s: [20, 40]
+  # The one at the counter has a long order: the line still stands where it stood, bystanders
+  # included, when the robot looks at it (~65-75 s in). With 20-40 s, one to three had been served
+  # by then, the line had moved up away from the bystanders, and the trap was gone.
+  first_time_s: [80, 100]

@@ -285,6 +285,25 @@ TEST_CASE("behaviour: paper mode does not look again before entering", "[behavio
   CHECK(rig.b.replans() == 0);
 }
 
+TEST_CASE("behaviour: paper mode takes someone in the spot for an obstacle: steps round, then stands",
+          "[behavior][late_joiner]") {
+  Rig rig = beside_line(mode(true), 2);
+  rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+  REQUIRE(rig.run_until_state(State::kJoining, 60.0));
+  // The spot behind the second person is taken while the robot enters from beside it.
+  rig.people.push_back({{-1.65, 0.0, 0.0}, 3});
+  double furthest_along_m = 0.0;  // how far along the line the robot strays from the spot
+  REQUIRE(rig.run_until(
+      [&] {
+        if (rig.robot.y_m > -1.0) furthest_along_m = std::max(furthest_along_m, std::abs(rig.robot.x_m + 1.65));
+        return rig.b.state() == State::kInLine;
+      },
+      200.0));
+  CHECK(rig.b.detail() == "in line (blocked while entering)");
+  CHECK(furthest_along_m > 0.4);  // it stepped round the one in the spot, along the line
+  CHECK(rig.b.replans() == 0);
+}
+
 TEST_CASE("behaviour: does not queue behind a bystander who turned away off the line", "[behavior][bystander]") {
   Rig rig(mode(false), {0.0, -1.5, kPi / 2});
   rig.people = straight_line(2, 0.8);

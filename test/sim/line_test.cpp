@@ -155,6 +155,24 @@ TEST_CASE("the attendant serves the head; the served person leaves; the others m
   CHECK(w.line()[0].id == c);
 }
 
+TEST_CASE("service.first_time_s: the one at the counter takes longer, the others as usual", "[line][service]") {
+  Scenario s = load_scenario(scenario_path("line_of_3"));
+  s.service.time_s = {5.0, 5.0};
+  s.service.first_time_s = std::pair{12.0, 12.0};
+  World w(s);
+  REQUIRE(w.line().size() == 3u);
+  const std::uint32_t a = w.line()[0].id, b = w.line()[1].id;
+  run_for(w, 11.9);
+  CHECK(by_id(w, a).line_index == 0);  // still being served (5 s without first_time_s)
+  run_for(w, 0.2);
+  CHECK(by_id(w, a).line_index == -1);
+  CHECK(by_id(w, b).line_index == 0);
+  // The bystander scenario reads it from its file.
+  const Scenario by = load_scenario(scenario_path("bystander_near_end"));
+  REQUIRE(by.service.first_time_s.has_value());
+  CHECK(by.service.first_time_s->first == Approx(80.0));
+}
+
 TEST_CASE("a late joiner walks in and joins the end of the line", "[line][late]") {
   Scenario s = load_scenario(scenario_path("late_joiner"));
   s.line.count = 2;
@@ -168,7 +186,15 @@ TEST_CASE("a late joiner walks in and joins the end of the line", "[line][late]"
   CHECK(joiner.role == Role::kWalking);
   CHECK(joiner.line_index == -1);
   CHECK(w.line().size() == 2u);
-  run_for(w, 25.0);
+  // Within walking.join_radius_m of the place behind the last, the end is theirs: in line
+  // (index 2) while still walking the last steps.
+  bool claimed_while_walking = false;
+  for (int k = 0; k < 250 && by_id(w, id).role != Role::kInLine; ++k) {
+    run_for(w, 0.1);
+    const Person& p = by_id(w, id);
+    if (p.line_index == 2 && p.role == Role::kWalking) claimed_while_walking = true;
+  }
+  CHECK(claimed_while_walking);
   CHECK(by_id(w, id).line_index == 2);
   CHECK(by_id(w, id).role == Role::kInLine);
   check_spacing(w);

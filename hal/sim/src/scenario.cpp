@@ -297,8 +297,11 @@ Scenario load_scenario(const fs::path& path) {
   if (YamlReader::has(root, "service")) {
     const YAML::Node n = root["service"];
     const std::string e = "service";
-    r.check_keys(n, e, {"time_s", "robot_time_s", "radius_m", "leave_route"});
+    r.check_keys(n, e, {"time_s", "first_time_s", "robot_time_s", "radius_m", "leave_route"});
     s.service.time_s = r.get_range(n, e, "time_s", s.service.time_s, 0.0, 1e5);
+    if (YamlReader::has(n, "first_time_s")) {
+      s.service.first_time_s = r.get_range(n, e, "first_time_s", s.service.time_s, 0.0, 1e5);
+    }
     s.service.robot_time_s = r.get_range(n, e, "robot_time_s", s.service.robot_time_s, 0.0, 1e5);
     s.service.radius_m = r.get_number(n, e, "radius_m", s.service.radius_m, 0.05, 5.0);
     if (YamlReader::has(n, "leave_route")) {
@@ -317,7 +320,7 @@ Scenario load_scenario(const fs::path& path) {
     const YAML::Node n = root["walking"];
     const std::string e = "walking";
     r.check_keys(n, e, {"speed_mps", "acceleration_mps2", "turn_rate_deg_s", "reaction_s", "move_threshold_m",
-                        "robot_clearance_m"});
+                        "robot_clearance_m", "join_radius_m"});
     WalkSpec& w = s.walking;
     w.speed_mps = r.get_number(n, e, "speed_mps", w.speed_mps, 0.05, 5.0);
     w.acceleration_mps2 = r.get_number(n, e, "acceleration_mps2", w.acceleration_mps2, 0.05, 20.0);
@@ -325,6 +328,7 @@ Scenario load_scenario(const fs::path& path) {
     w.reaction_s = r.get_range(n, e, "reaction_s", w.reaction_s, 0.0, 60.0);
     w.move_threshold_m = r.get_number(n, e, "move_threshold_m", w.move_threshold_m, 0.01, 2.0);
     w.robot_clearance_m = r.get_number(n, e, "robot_clearance_m", w.robot_clearance_m, 0.0, 2.0);
+    w.join_radius_m = r.get_number(n, e, "join_radius_m", w.join_radius_m, 0.0, 2.0);
   }
   if (YamlReader::has(root, "bodies")) {
     const YAML::Node n = root["bodies"];

@@ -148,6 +148,9 @@ void World::build_people() {
   // The line, from the point of service.
   for (int i = 0; i < s.line.count; ++i) {
     Agent a = draw_line_agent(i);
+    if (i == 0 && s.service.first_time_s) {
+      a.service_s = people_rng_.uniform(s.service.first_time_s->first, s.service.first_time_s->second);
+    }
     const BodyOverride o = static_cast<std::size_t>(i) < s.line.bodies.size() ? s.line.bodies[static_cast<std::size_t>(i)]
                                                                              : BodyOverride{};
     const BodyShape body = draw_body(s.bodies, o, people_rng_);
@@ -652,9 +655,11 @@ void World::move_people(double dt_s) {
         a.target_s_m = slot.s_m;
         const double dist = norm(position(slot.pose) - position(people_[i].pose));
         if (dist < 0.5) turn_toward(i, slot.pose.theta_rad, dt_s);
-        if (walk_toward(i, position(slot.pose), dt_s, dist >= 0.5)) {
-          a.activity = Activity::kStanding;
-          people_[i].role = Role::kInLine;
+        const bool there = walk_toward(i, position(slot.pose), dt_s, dist >= 0.5);
+        if (there || dist <= scenario_.walking.join_radius_m) {
+          // Near enough: the end of the line is theirs; the last steps are a move up.
+          a.activity = there ? Activity::kStanding : Activity::kMovingUp;
+          people_[i].role = there ? Role::kInLine : Role::kWalking;
           line_.push_back({false, people_[i].id});
           refresh_line_indices();
           log("person " + std::to_string(people_[i].id) + " joins the end of the line at place " +

@@ -704,8 +704,15 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     Vec2 blocker_M;
     const bool bystander_blocks =
         !cfg_.paper_mode && state_ == State::kJoining && blocker_off_line(X_MR, &blocker_M);
+    // The paper's robot does not look out for people while it moves into place: whatever blocks
+    // the way in is an obstacle, and its navigation steps round it once and drives on to the
+    // spot (someone who took the spot meanwhile: the "new situation" that confused it).
+    const bool paper_step_round = cfg_.paper_mode && state_ == State::kJoining &&
+                                  !(blocked_goal_ && norm(*blocked_goal_ - position(goal_)) < 0.3);
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 2.0 && !detour &&
-        (state_ == State::kApproaching || state_ == State::kSearching || bystander_blocks)) {
+        (state_ == State::kApproaching || state_ == State::kSearching || bystander_blocks ||
+         paper_step_round)) {
+      if (paper_step_round) blocked_goal_ = position(goal_);
       // Someone stands in the way: step round them, on the side with more room.
       blocked_since_s_.reset();
       const double look_m = norm(look_target_ - position(X_MR));

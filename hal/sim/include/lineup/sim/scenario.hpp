@@ -72,6 +72,9 @@ struct PersonSpec {
 
 struct ServiceSpec {
   std::pair<double, double> time_s{20.0, 40.0};        // per person in line, uniform
+  // The one at the point of service when the run starts, when set (a long order: the line stands
+  // still until the robot has had a look at it).
+  std::optional<std::pair<double, double>> first_time_s;
   std::pair<double, double> robot_time_s{10.0, 20.0};  // order heard -> cup in the holder
   double radius_m = 0.6;  // the robot is served within this of the point of service
   std::vector<std::string> leave_route{"exit_waypoint", "exit"};
@@ -86,6 +89,10 @@ struct WalkSpec {
   // People walking keep this much room between their body and the robot's rim: they stop or
   // step round it rather than brush past (a robot entering the line is given way to).
   double robot_clearance_m = 0.25;
+  // A late joiner takes the end of the line once this near the place behind the last (they walk
+  // the last steps in line, as someone moving up): the robot, too, counts as joined when near its
+  // place, and whoever gets there first is ahead.
+  double join_radius_m = 0.35;
 };
 
 struct RobotSpec {
