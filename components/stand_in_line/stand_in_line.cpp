@@ -23,7 +23,8 @@
 // Parameters (docs/components/stand_in_line.md): paper_mode (false), personal_space_file
 // ("personal_space.yaml", relative to config/), max_speed_mps (0.20), max_omega_radps (0.6),
 // observe_offset_m (1.5), observe_side (0 = the robot's side), look_frames (3), join_fraction
-// (0.5), stall_s (12), answer_wait_s (8), front_reaction_s (3), control_rate_hz (10), pose_timeout_s (5),
+// (0.5), stall_s (12), answer_wait_s (8), front_reaction_s (3), peek_aside_m (0.5), peek_interval_s (60),
+// control_rate_hz (10), pose_timeout_s (5),
 // camera_rate_hz (100: as fast as the camera goes), driving_camera_rate_hz (2),
 // in_line_camera_rate_hz (2).
 #include <algorithm>
@@ -104,6 +105,10 @@ class StandInLine final : public lineup::Component {
     c.front_reaction_s = p.get_in_range<double>(
         "front_reaction_s", 3.0, 0.0, 60.0,
         "the one ahead counts as moved on only this long after the one in front last moved, s");
+    c.peek_aside_m = p.get_in_range<double>("peek_aside_m", 0.5, 0.1, 1.0,
+                                            "step this far aside to look past a still one in front, m");
+    c.peek_interval_s = p.get_in_range<double>("peek_interval_s", 60.0, 1.0, 3600.0,
+                                               "look past the one in front at most this often, s");
     const double rate_hz = p.get_in_range<double>("control_rate_hz", 10.0, 1.0, 100.0, "control and cmd_vel rate, Hz");
     pose_timeout_s_ = p.get_in_range<double>("pose_timeout_s", 5.0, 0.5, 600.0, "no nav/pose this long: the task fails, s");
     const auto ps_file = p.get<std::string>("personal_space_file", "personal_space.yaml",

@@ -451,6 +451,49 @@ TEST_CASE("behaviour in line: straight behind a line, the hidden ones ahead are 
   CHECK(rig.b.state() == State::kInLine);
 }
 
+TEST_CASE("behaviour in line: behind a still bystander who hides the line, steps aside and looks past them",
+          "[behavior][bystander]") {
+  // Three in line and, 0.7 m behind the third and 0.45 m off the axis on the far side, a
+  // bystander facing along the line: by position and orientation the fourth in line. From behind
+  // them the camera sees neither the point of service nor the line (seed 7201). The three ahead
+  // are served and go; the bystander stays. Without looking past them the robot waits for good.
+  for (bool paper : {false, true}) {
+    INFO("paper_mode " << paper);
+    BehaviorConfig cfg = mode(paper);
+    cfg.stall_s = 5.0;
+    cfg.answer_wait_s = 4.0;
+    Rig rig(cfg, {0.0, -1.5, kPi / 2});
+    rig.people = straight_line(3, 0.8);
+    const TruePerson bystander{{-2.35, 0.45, 0.0}, 9};
+    rig.people.push_back(bystander);
+    rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+    rig.b.start(kPos, 0.0);
+    REQUIRE(rig.run_until_state(State::kInLine, 200.0));
+    REQUIRE(rig.b.line().members.size() == 4);  // the bystander taken for the fourth
+    rig.run_until([] { return false; }, cfg.front_reaction_s + 1.0);
+    rig.people.erase(rig.people.begin(), rig.people.begin() + 3);  // served and gone
+    bool stepped_aside = false;
+    const Pose2 place = rig.robot;
+    rig.run_until(
+        [&] {
+          stepped_aside = stepped_aside || norm(position(rig.robot) - position(place)) > 0.3;
+          return !rig.said.empty();
+        },
+        60.0);
+    if (paper) {
+      CHECK(rig.said.empty());
+      CHECK_FALSE(stepped_aside);
+    } else {
+      CHECK(stepped_aside);
+      REQUIRE(rig.said.size() == 1);
+      CHECK(rig.said[0] == "Excuse me, are you in line?");
+      // They do not move: it goes round them to the head of the line.
+      REQUIRE(rig.run_until([&] { return rig.b.state() == State::kAtHead; }, 120.0));
+      CHECK(norm(position(rig.robot)) < 0.3);
+    }
+  }
+}
+
 TEST_CASE("behaviour: cancel stops at once", "[behavior]") {
   Rig rig(mode(false), {-4.0, -3.0, 0.0});
   rig.b.start(kPos, 0.0);

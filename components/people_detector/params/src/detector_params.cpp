@@ -140,18 +140,23 @@ DetectorConfig detector_config_from(Parameters& p) {
   c.facing_chest_band_m = p.get_in_range<double>(
       "facing_chest_band_m", c.facing_chest_band_m, 0.0, 0.3,
       "front/back: chest silhouette rows within this of the chest level, m");
-  c.facing_hough_lateral_weight = p.get_in_range<double>(
-      "facing_hough_lateral_weight", c.facing_hough_lateral_weight, 0.0, 100.0,
-      "front/back: weight of the Hough head offset across the line of sight");
-  c.facing_hough_depth_weight = p.get_in_range<double>(
-      "facing_hough_depth_weight", c.facing_hough_depth_weight, 0.0, 100.0,
-      "front/back: weight of the Hough head offset along the line of sight");
-  c.facing_silhouette_lateral_weight = p.get_in_range<double>(
-      "facing_silhouette_lateral_weight", c.facing_silhouette_lateral_weight, 0.0, 100.0,
-      "front/back: weight of the silhouette head offset across the line of sight");
-  c.facing_silhouette_depth_weight = p.get_in_range<double>(
-      "facing_silhouette_depth_weight", c.facing_silhouette_depth_weight, 0.0, 100.0,
-      "front/back: weight of the silhouette head offset along the line of sight");
+  // Front/back: the weights of the head offsets across and along the line of sight.
+  struct Weight {
+    const char* key;
+    double DetectorConfig::*field;
+    const char* what;
+  };
+  for (const Weight& w :
+       {Weight{"facing_hough_lateral_weight", &DetectorConfig::facing_hough_lateral_weight,
+               "front/back: weight of the Hough head offset across the line of sight"},
+        Weight{"facing_hough_depth_weight", &DetectorConfig::facing_hough_depth_weight,
+               "front/back: weight of the Hough head offset along the line of sight"},
+        Weight{"facing_silhouette_lateral_weight", &DetectorConfig::facing_silhouette_lateral_weight,
+               "front/back: weight of the silhouette head offset across the line of sight"},
+        Weight{"facing_silhouette_depth_weight", &DetectorConfig::facing_silhouette_depth_weight,
+               "front/back: weight of the silhouette head offset along the line of sight"}}) {
+    c.*w.field = p.get_in_range<double>(w.key, c.*w.field, 0.0, 100.0, w.what);
+  }
   c.facing_neck_step_m = p.get_in_range<double>(
       "facing_neck_step_m", c.facing_neck_step_m, -0.2, 0.2,
       "front/back: step from the neck's near surface to the head's that counts for neither, m");

@@ -85,6 +85,9 @@ void Behavior::start(const Pose2& point_of_service, double now_s) {
   asked_s_.reset();
   front_still_since_s_.reset();
   front_last_M_.reset();
+  peek_ = Peek::kNone;
+  peek_saw_left_ = false;
+  last_peek_s_.reset();
   side_ = cfg_.observe_side;
   phase_ = Phase::kDrive;
   goal_final_heading_ = true;
@@ -475,6 +478,70 @@ Command Behavior::drive_to(const Pose2& X_MR, const Pose2& goal, bool final_head
   return c;
 }
 
+bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& X_MR, double now_s,
+                         const Track** ahead_out) const {
+  // Has the line ahead moved on while the one in front (at f_M) stayed? Seen from X_MR.
+  const Track* ahead = nullptr;
+  const double f_to_pos = norm(f_M - position(pos_));
+  for (const Track& t : tracks_) {
+    if (t.hits < 2 || t.bystander || now_s - t.last_seen_s > 3.0) continue;
+    const Vec2 p = position(t.person.pose);
+    if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos) continue;
+    if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
+  }
+  if (ahead_out) *ahead_out = ahead;
+  if (ahead) {
+    if (ahead->last_moved_s <= *front_still_since_s_ + cfg_.front_reaction_s) return false;
+    const Spacing g = chain_spacing(ps_, ahead->person.pose, front_pose);
+    return norm(position(ahead->person.pose) - f_M) > g.farthest_m + rules_.spacing_tolerance_m;
+  }
+  // Nobody seen ahead of them and the point of service is free, yet they stay. Only when the
+  // point of service can be seen past them: straight behind someone, whoever stands ahead of
+  // them is hidden, and not seen is not gone (seed 6020: a line of four, straight).
+  return !hides(position(X_MR), f_M, position(pos_)) && f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m;
+}
+
+Command Behavior::peek_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command c) {
+  c.drive = true;
+  switch (peek_) {
+    case Peek::kOut: {
+      c.head_pan_rad = wrap_angle(heading(position(X_MR), position(pos_)) - X_MR.theta_rad);
+      const Command d = drive_to(X_MR, peek_to_, false, c);
+      if (d.drive && now_s - *last_peek_s_ < 15.0) return d;
+      peek_ = Peek::kLook;  // there (or as far as it got)
+      begin_look(position(pos_), now_s);
+      c.v_mps = c.omega_radps = 0.0;
+      return c;
+    }
+    case Peek::kLook: {
+      const double pan = wrap_angle(heading(position(X_MR), look_target_) - X_MR.theta_rad);
+      c.head_pan_rad = pan;
+      if (look_ready_s_ < 0.0 && !head_moving && std::abs(wrap_angle(head_pan_rad - pan)) < 0.06) {
+        look_ready_s_ = now_s + cfg_.head_settle_s;
+      }
+      if (look_frames_ >= cfg_.look_frames || now_s - look_started_s_ > cfg_.look_timeout_s) {
+        phase_ = Phase::kDrive;
+        peek_saw_left_ = front_last_M_ && line_left(*front_last_M_, peek_front_, X_MR, now_s, nullptr);
+        peek_ = Peek::kBack;
+      }
+      return c;
+    }
+    case Peek::kBack: {
+      c.head_pan_rad = 0.0;
+      const Command d = drive_to(X_MR, peek_from_, true, c);
+      if (d.drive) return d;
+      peek_ = Peek::kNone;
+      detail_ = peek_saw_left_ ? "looked past the one in front: the line ahead has moved on"
+                               : "looked past the one in front: the line ahead is still there";
+      c.v_mps = c.omega_radps = 0.0;
+      return c;
+    }
+    case Peek::kNone:
+      break;
+  }
+  return c;
+}
+
 Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
   c.drive = true;
   c.head_pan_rad = 0.0;
@@ -550,25 +617,28 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
       front_last_M_ = f_M;
       front_still_since_s_ = now_s;
       asked_s_.reset();
+      peek_saw_left_ = false;
     }
-    const Track* ahead = nullptr;
     const double f_to_pos = norm(f_M - position(pos_));
-    for (const Track& t : tracks_) {
-      if (t.hits < 2 || t.bystander || now_s - t.last_seen_s > 3.0) continue;
-      const Vec2 p = position(t.person.pose);
-      if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos) continue;
-      if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
-    }
-    bool line_left_them = false;
-    if (ahead && ahead->last_moved_s > *front_still_since_s_ + cfg_.front_reaction_s) {
-      const Spacing g = chain_spacing(ps_, ahead->person.pose, front_pose);
-      line_left_them = norm(position(ahead->person.pose) - f_M) > g.farthest_m + rules_.spacing_tolerance_m;
-    } else if (!ahead) {
-      // Nobody seen ahead of them and the point of service is free, yet they stay. Only when the
-      // point of service can be seen past them: straight behind someone, whoever stands ahead of
-      // them is hidden, and not seen is not gone (seed 6020: a line of four, straight).
-      line_left_them = !hides(position(X_MR), f_M, position(pos_)) &&
-                       f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m;
+    const Track* ahead = nullptr;
+    bool line_left_them = peek_saw_left_ || line_left(f_M, front_pose, X_MR, now_s, &ahead);
+    // Beyond the paper: the point of service and whoever stands ahead are hidden behind the one in
+    // front, who stays still: step aside and look past them, as a person would lean out (seed
+    // 7201: behind a bystander, the line ahead was served and gone out of sight).
+    if (!line_left_them && !ahead && hides(position(X_MR), f_M, position(pos_)) &&
+        f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m && !asked_s_ &&
+        now_s - *front_still_since_s_ > cfg_.stall_s && (!last_peek_s_ || now_s - *last_peek_s_ > cfg_.peek_interval_s)) {
+      const double b_front = heading(position(X_MR), f_M), b_pos = heading(position(X_MR), position(pos_));
+      const double side = wrap_angle(b_pos - b_front) >= 0.0 ? 1.0 : -1.0;
+      const Vec2 to = position(X_MR) + cfg_.peek_aside_m * unit(b_front + side * 0.5 * kPi);
+      peek_ = Peek::kOut;
+      peek_from_ = X_MR;
+      peek_to_ = {to.x_m, to.y_m, 0.0};
+      peek_front_ = front_pose;
+      last_peek_s_ = now_s;
+      detail_ = "the one in front stays and hides the line ahead: stepping aside to look past them";
+      c.v_mps = c.omega_radps = 0.0;
+      return c;
     }
     if (line_left_them && now_s - *front_still_since_s_ > cfg_.stall_s) {
       if (!asked_s_) {
@@ -654,7 +724,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
   }
 
   if (state_ == State::kInLine) {
-    c = in_line_step(now_s, X_MR, c);
+    c = peek_ != Peek::kNone ? peek_step(now_s, X_MR, head_pan_rad, head_moving, c) : in_line_step(now_s, X_MR, c);
     if (!c.say && pending_say_) c.say = pending_say_;
     return c;
   }

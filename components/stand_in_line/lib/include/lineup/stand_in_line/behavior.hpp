@@ -86,6 +86,10 @@ struct BehaviorConfig {
   // person in line follows the one ahead within a reaction time, and a track's position settles
   // a few frames after the person stops (longer at a low camera rate).
   double front_reaction_s = 3.0;
+  // When the one in front stays still for stall_s and hides the point of service and the line
+  // ahead, step this far aside and look past them (again at most every peek_interval_s).
+  double peek_aside_m = 0.5;
+  double peek_interval_s = 60.0;
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -180,6 +184,11 @@ class Behavior {
   bool counter_ahead(const Pose2& X_MR, double* distance_m);
   bool on_counter(const Pose2& X_MR, const Vec2& p_R, double margin_m) const;
   Command in_line_step(double now_s, const Pose2& X_MR, Command c);
+  // Whether the line ahead moved on while the one in front (at f_M) stayed, seen from X_MR; the
+  // nearest person seen lately ahead of them in *ahead_out.
+  bool line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& X_MR, double now_s,
+                 const Track** ahead_out) const;
+  Command peek_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command c);
 
   BehaviorConfig cfg_;
   PersonalSpace ps_;
@@ -218,6 +227,14 @@ class Behavior {
   std::optional<Vec2> blocked_goal_;  // the spot the robot was last blocked from while entering
   std::optional<std::pair<Vec2, Vec2>> counter_M_;  // a point of the counter's face and its normal
   mutable bool blocked_ = false;  // the last drive_to stopped for an obstacle
+  // In line: stepping aside to look past the one in front.
+  enum class Peek : std::uint8_t { kNone, kOut, kLook, kBack };
+  Peek peek_ = Peek::kNone;
+  Pose2 peek_from_;
+  Pose2 peek_to_;
+  Pose2 peek_front_;
+  std::optional<double> last_peek_s_;
+  bool peek_saw_left_ = false;  // the last look past the one in front saw the line ahead gone
   bool moving_up_ = false;
   bool backing_ = false;
 };
