@@ -501,6 +501,17 @@ bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& 
   return !hides(position(X_MR), f_M, position(pos_)) && f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m;
 }
 
+bool Behavior::look_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command& c) {
+  const double pan = wrap_angle(heading(position(X_MR), look_target_) - X_MR.theta_rad);
+  c.head_pan_rad = pan;
+  if (look_ready_s_ < 0.0 && !head_moving && std::abs(wrap_angle(head_pan_rad - pan)) < 0.06) {
+    look_ready_s_ = now_s + cfg_.head_settle_s;  // frames count from here (on_people)
+  }
+  if (look_frames_ < cfg_.look_frames && now_s - look_started_s_ <= cfg_.look_timeout_s) return false;
+  phase_ = Phase::kDrive;
+  return true;
+}
+
 Command Behavior::peek_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command c) {
   c.drive = true;
   switch (peek_) {
@@ -513,19 +524,12 @@ Command Behavior::peek_step(double now_s, const Pose2& X_MR, double head_pan_rad
       c.v_mps = c.omega_radps = 0.0;
       return c;
     }
-    case Peek::kLook: {
-      const double pan = wrap_angle(heading(position(X_MR), look_target_) - X_MR.theta_rad);
-      c.head_pan_rad = pan;
-      if (look_ready_s_ < 0.0 && !head_moving && std::abs(wrap_angle(head_pan_rad - pan)) < 0.06) {
-        look_ready_s_ = now_s + cfg_.head_settle_s;
-      }
-      if (look_frames_ >= cfg_.look_frames || now_s - look_started_s_ > cfg_.look_timeout_s) {
-        phase_ = Phase::kDrive;
+    case Peek::kLook:
+      if (look_step(now_s, X_MR, head_pan_rad, head_moving, c)) {
         peek_saw_left_ = front_last_M_ && line_left(*front_last_M_, peek_front_, X_MR, now_s, nullptr);
         peek_ = Peek::kBack;
       }
       return c;
-    }
     case Peek::kBack: {
       c.head_pan_rad = 0.0;
       const Command d = drive_to(X_MR, peek_from_, true, c);
@@ -731,15 +735,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
 
   if (phase_ == Phase::kLook) {
     c.drive = true;
-    const double pan = wrap_angle(heading(position(X_MR), look_target_) - X_MR.theta_rad);
-    c.head_pan_rad = pan;
-    if (look_ready_s_ < 0.0 && !head_moving && std::abs(wrap_angle(head_pan_rad - pan)) < 0.06) {
-      look_ready_s_ = now_s + cfg_.head_settle_s;
-    }
-    if (look_frames_ >= cfg_.look_frames || now_s - look_started_s_ > cfg_.look_timeout_s) {
-      phase_ = Phase::kDrive;
-      evaluate(now_s, X_MR);
-    }
+    if (look_step(now_s, X_MR, head_pan_rad, head_moving, c)) evaluate(now_s, X_MR);
     return c;
   }
 

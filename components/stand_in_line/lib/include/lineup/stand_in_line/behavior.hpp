@@ -189,6 +189,9 @@ class Behavior {
   bool line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& X_MR, double now_s,
                  const Track** ahead_out) const;
   Command peek_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command c);
+  // A look in progress: points the head at look_target_; true (and the drive phase again) once
+  // look_frames people messages came after the head settled, or look_timeout_s passed.
+  bool look_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command& c);
 
   BehaviorConfig cfg_;
   PersonalSpace ps_;
