@@ -293,8 +293,9 @@ int main(int argc, char** argv) {
       int pcl_n = 0;
       if (!no_pcl) pcl_n = static_cast<int>(pcl.detect(disp, in.geometry, in.level).people.size());
       for (const pd::Detection& d : res.people) {
-        // The level frame: x right, z forward (the camera sits on the robot's origin here).
-        const lineup::sim::Vec2 p = lineup::geom::to_world(robot, {d.z_m, -d.x_m});
+        // The level frame is the left camera's (the head is level here): into the world.
+        const lr::Vec3 w = frame.X_WCL.apply({d.x_m, 0.0, d.z_m});
+        const lineup::sim::Vec2 p{w.x, w.y};
         const lr::Box* best = nullptr;
         double best_m = 1e9;
         for (const lr::Box& b : scene.boxes()) {

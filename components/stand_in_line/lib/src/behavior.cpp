@@ -23,6 +23,7 @@ bool hides(const Vec2& cam, const Vec2& q, const Vec2& p) {
   return std::abs(wrap_angle(heading(cam, q) - heading(cam, p))) < std::atan2(kOccluderHalfWidthM, dq);
 }
 constexpr const char* kAskText = "Excuse me, are you in line?";
+constexpr double kPeekOutMaxS = 15.0;  // stepping aside to look past someone: give up after this
 
 double clamp_abs(double v, double m) { return std::clamp(v, -m, m); }
 
@@ -498,7 +499,11 @@ bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& 
   // Nobody seen ahead of them and the point of service is free, yet they stay. Only when the
   // point of service can be seen past them: straight behind someone, whoever stands ahead of
   // them is hidden, and not seen is not gone (seed 6020: a line of four, straight).
-  return !hides(position(X_MR), f_M, position(pos_)) && f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m;
+  return !hides(position(X_MR), f_M, position(pos_)) && beyond_head(f_to_pos);
+}
+
+bool Behavior::beyond_head(double to_pos_m) const {
+  return to_pos_m > rules_.head_search_m + rules_.spacing_tolerance_m;
 }
 
 bool Behavior::look_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command& c) {
@@ -518,7 +523,7 @@ Command Behavior::peek_step(double now_s, const Pose2& X_MR, double head_pan_rad
     case Peek::kOut: {
       c.head_pan_rad = wrap_angle(heading(position(X_MR), position(pos_)) - X_MR.theta_rad);
       const Command d = drive_to(X_MR, peek_to_, false, c);
-      if (d.drive && now_s - *last_peek_s_ < 15.0) return d;
+      if (d.drive && now_s - *last_peek_s_ < kPeekOutMaxS) return d;
       peek_ = Peek::kLook;  // there (or as far as it got)
       begin_look(position(pos_), now_s);
       c.v_mps = c.omega_radps = 0.0;
@@ -526,7 +531,7 @@ Command Behavior::peek_step(double now_s, const Pose2& X_MR, double head_pan_rad
     }
     case Peek::kLook:
       if (look_step(now_s, X_MR, head_pan_rad, head_moving, c)) {
-        peek_saw_left_ = front_last_M_ && line_left(*front_last_M_, peek_front_, X_MR, now_s, nullptr);
+        peek_saw_left_ = line_left(position(peek_front_), peek_front_, X_MR, now_s, nullptr);
         peek_ = Peek::kBack;
       }
       return c;
@@ -629,8 +634,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
     // Beyond the paper: the point of service and whoever stands ahead are hidden behind the one in
     // front, who stays still: step aside and look past them, as a person would lean out (seed
     // 7201: behind a bystander, the line ahead was served and gone out of sight).
-    if (!line_left_them && !ahead && hides(position(X_MR), f_M, position(pos_)) &&
-        f_to_pos > rules_.head_search_m + rules_.spacing_tolerance_m && !asked_s_ &&
+    if (!line_left_them && !ahead && hides(position(X_MR), f_M, position(pos_)) && beyond_head(f_to_pos) && !asked_s_ &&
         now_s - *front_still_since_s_ > cfg_.stall_s && (!last_peek_s_ || now_s - *last_peek_s_ > cfg_.peek_interval_s)) {
       const double b_front = heading(position(X_MR), f_M), b_pos = heading(position(X_MR), position(pos_));
       const double side = wrap_angle(b_pos - b_front) >= 0.0 ? 1.0 : -1.0;

@@ -188,6 +188,8 @@ class Behavior {
   // nearest person seen lately ahead of them in *ahead_out.
   bool line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& X_MR, double now_s,
                  const Track** ahead_out) const;
+  // Whoever stands this far from the point of service is not at the head of the line.
+  bool beyond_head(double to_pos_m) const;
   Command peek_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command c);
   // A look in progress: points the head at look_target_; true (and the drive phase again) once
   // look_frames people messages came after the head settled, or look_timeout_s passed.
@@ -235,7 +237,7 @@ class Behavior {
   Peek peek_ = Peek::kNone;
   Pose2 peek_from_;
   Pose2 peek_to_;
-  Pose2 peek_front_;
+  Pose2 peek_front_;  // the one in front when the robot stepped aside
   std::optional<double> last_peek_s_;
   bool peek_saw_left_ = false;  // the last look past the one in front saw the line ahead gone
   bool moving_up_ = false;
