@@ -16,3 +16,6 @@ set_target_properties(lineup_people_detection PROPERTIES POSITION_INDEPENDENT_CO
 if(COMMAND lineup_set_warnings)
   lineup_set_warnings(lineup_people_detection)
 endif()
+# The per-pixel and per-cell loops of stages 2-7 gain from -O3's vectoriser (measured in
+# test/bench/detection_speed); the rest of the project stays at the build type's level.
+target_compile_options(lineup_people_detection PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)

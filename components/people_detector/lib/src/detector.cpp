@@ -199,6 +199,12 @@ HoughFit hough_fit(const std::vector<WPoint>& pts, const HoughModel& m, HoughScr
     const double theta = k * kPi / m.planes;
     const double ux = std::cos(theta), uz = std::sin(theta);
     const double dphi = 2.0 * kPi / m.n_phi;
+    const float* ex = m.ex.data() + j0;
+    const float* ez = m.ez.data() + j0;
+    const float* nxs = m.nx.data() + j0;
+    const float* nzs = m.nz.data() + j0;
+    const float* wt = m.weight.data() + j0;
+    float* votes = s.votes.data();
     for (std::size_t i = 0; i < n; ++i) {
       const double A = (ux * s.px[i] + uz * s.pz[i]) / m.a;
       const double B = (-uz * s.px[i] + ux * s.pz[i]) / m.b;
@@ -206,15 +212,26 @@ HoughFit hough_fit(const std::vector<WPoint>& pts, const HoughModel& m, HoughScr
       const int first = static_cast<int>(std::floor((phi0 + 0.5 * kPi) / dphi));
       const int count = m.n_phi / 2 + 2;
       const float pgx = s.gx[i], pgz = s.gz[i], pw = s.pw[i], px = s.px[i], pz = s.pz[i];
+      auto vote = [&](int r) {
+        const int gx = static_cast<int>(pgx - ex[r]);
+        const int gz = static_cast<int>(pgz - ez[r]);
+        votes[static_cast<std::size_t>(gz) * static_cast<std::size_t>(w) +
+              static_cast<std::size_t>(gx)] += wt[r] * pw;
+      };
+      auto vote_if_seen = [&](int r) {
+        if (!(nxs[r] * px + nzs[r] * pz >= 0.0f)) vote(r);
+      };
+      // Samples q = 0 .. count from `first` on (wrapping): the first two and the last three are
+      // tested, the run between them faces the camera. The order of the votes is kept.
       int r = ((first % m.n_phi) + m.n_phi) % m.n_phi;
-      for (int q = 0; q <= count; ++q, r = r + 1 == m.n_phi ? 0 : r + 1) {
-        const std::size_t j = j0 + static_cast<std::size_t>(r);
-        if ((q <= 1 || q >= count - 2) && m.nx[j] * px + m.nz[j] * pz >= 0.0f) continue;
-        const int gx = static_cast<int>(pgx - m.ex[j]);
-        const int gz = static_cast<int>(pgz - m.ez[j]);
-        s.votes[static_cast<std::size_t>(gz) * static_cast<std::size_t>(w) +
-                static_cast<std::size_t>(gx)] += m.weight[j] * pw;
+      for (int q = 0; q < 2; ++q, r = r + 1 == m.n_phi ? 0 : r + 1) vote_if_seen(r);
+      for (int left = count - 4; left > 0;) {
+        const int run = std::min(left, m.n_phi - r);
+        for (int e = r; e < r + run; ++e) vote(e);
+        left -= run;
+        r = r + run == m.n_phi ? 0 : r + run;
       }
+      for (int q = 0; q < 3; ++q, r = r + 1 == m.n_phi ? 0 : r + 1) vote_if_seen(r);
     }
     std::fill(s.coarse.begin(), s.coarse.end(), 0.0f);
     for (int z = 0; z < h; ++z) {
@@ -419,7 +436,15 @@ struct PeopleDetector::Impl {
   std::vector<int> cell_count;
   std::vector<float> raw;
   std::vector<float> map;
-  std::vector<int> raw_lo, raw_hi, map_lo, map_hi;  // filled extent (ix) per row, lo > hi: none
+  std::vector<int> raw_lo, raw_hi;  // filled extent (ix) per row of `raw`, lo > hi: none
+  // The smoothed map's filled cells in row-major order: the passes of the clustering visit these
+  // alone, and the next frame empties just these cells of `map` (raw: the cells of `points`).
+  struct FilledCell {
+    int i;   // padded grid index
+    int ix;  // column
+    int ih;  // row
+  };
+  std::vector<FilledCell> filled_cells;
   std::vector<int> parent, phase1, size, label, root_cluster;
   std::vector<int> block_label;            // clustering: the component a block sees, -2 several
   std::vector<std::uint8_t> block_check;   // clustering: 1 = far links needed in this block
@@ -589,7 +614,11 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     cell_sum.assign(n_cells, 0.0f);
     cell_count.assign(n_cells, 0);
   }
-  raw.assign(n_cells, 0.0f);
+  if (raw.size() != n_cells) {
+    raw.assign(n_cells, 0.0f);  // all zero; after smoothing only the cells of `points` are reset
+    map.assign(n_cells, 0.0f);  // likewise, the cells of `filled_cells` at the next frame
+    filled_cells.clear();
+  }
   raw_lo.assign(nhs, std::numeric_limits<int>::max());
   raw_hi.assign(nhs, -1);
   col_x.resize(static_cast<std::size_t>(W));
@@ -664,9 +693,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
 
   // 3. Smoothing, over the rows' filled extents widened by one cell.
   t = Clock::now();
-  map.assign(n_cells, 0.0f);
-  map_lo.assign(nhs, std::numeric_limits<int>::max());
-  map_hi.assign(nhs, -1);
+  for (const FilledCell& fc : filled_cells) map[static_cast<std::size_t>(fc.i)] = 0.0f;
+  filled_cells.clear();
   const auto gap = static_cast<float>(c.smoothing_gap_m);
   const int around[8] = {-stride - 1, -stride, -stride + 1, -1, 1, stride - 1, stride, stride + 1};
   int filled = 0;
@@ -708,12 +736,12 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       }
       if (out > 0.0f) {
         map[static_cast<std::size_t>(i)] = out;
+        filled_cells.push_back({i, ix, ih});
         ++filled;
-        map_lo[static_cast<std::size_t>(ih)] = std::min(map_lo[static_cast<std::size_t>(ih)], ix);
-        map_hi[static_cast<std::size_t>(ih)] = std::max(map_hi[static_cast<std::size_t>(ih)], ix);
       }
     }
   }
+  for (const CellPoint& p : points) raw[static_cast<std::size_t>(p.cell)] = 0.0f;
   result.map_cells = filled;
   result.timings.smoothing = Clock::now() - t;
 
@@ -745,13 +773,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   }
   const auto link2f = static_cast<float>(link2);
   auto for_filled = [&](auto&& fn) {
-    for (int ih = 0; ih < nh; ++ih) {
-      const int hi = map_hi[static_cast<std::size_t>(ih)];
-      for (int ix = map_lo[static_cast<std::size_t>(ih)]; ix <= hi; ++ix) {
-        const int i = idx(ix, ih);
-        if (map[static_cast<std::size_t>(i)] > 0.0f) fn(i, ix, ih);
-      }
-    }
+    for (const FilledCell& fc : filled_cells) fn(fc.i, fc.ix, fc.ih);
   };
   for_filled([&](int i, int, int) { parent[static_cast<std::size_t>(i)] = i; });
   auto link = [&](int i, const std::vector<Offset>& offsets, bool check_phase1) {
