@@ -192,6 +192,16 @@ std::string to_json(const pd::DetectionResult& r, const cv::Size& size) {
          ",\"radius_m\":" + num(d.head.radius_m) + ",\"score\":" + num(d.head.score) + "}" +
          ",\"cluster_cells\":" + std::to_string(d.cluster_cells) + "}";
   }
+  s += "],\"rejected\":[";
+  for (std::size_t i = 0; i < r.rejected.size(); ++i) {
+    const auto& c = r.rejected[i];
+    if (i > 0) s += ",";
+    s += "{\"reason\":" + quoted(pd::to_string(c.reason)) + ",\"x_m\":" + num(c.x_m) +
+         ",\"z_m\":" + num(c.z_m) + ",\"top_m\":" + num(c.top_m) +
+         ",\"cells\":" + std::to_string(c.cells) + ",\"chest_width_m\":" + num(c.chest_width_m) +
+         ",\"neck_width_m\":" + num(c.neck_width_m) + ",\"head_width_m\":" + num(c.head_width_m) +
+         ",\"chest_score\":" + num(c.chest_score) + "}";
+  }
   return s + "]}";
 }
 
@@ -199,14 +209,19 @@ void print_text(const pd::DetectionResult& r) {
   std::printf("status %s%s%s: %zu people (%d clusters), %.1f ms (disparity %.1f ms)\n",
               status_name(r.status), r.reason.empty() ? "" : ": ", r.reason.c_str(),
               r.people.size(), r.clusters, ms(r.timings.total), ms(r.timings.disparity));
-  if (r.people.empty()) return;
-  std::printf("%3s %8s %8s %8s %9s %8s %6s %6s\n", "#", "x_m", "z_m", "range_m", "orient_deg",
-              "facing", "conf", "top_m");
+  if (!r.people.empty()) {
+    std::printf("%3s %8s %8s %8s %9s %8s %6s %6s\n", "#", "x_m", "z_m", "range_m", "orient_deg",
+                "facing", "conf", "top_m");
+  }
   for (std::size_t i = 0; i < r.people.size(); ++i) {
     const auto& d = r.people[i];
     std::printf("%3zu %8.3f %8.3f %8.3f %9.1f %8s %6.2f %6.2f\n", i, d.x_m, d.z_m,
                 std::hypot(d.x_m, d.z_m), d.orientation_rad * 180.0 / kPi, facing_name(d.facing),
                 d.confidence, d.height_m);
+  }
+  for (const auto& c : r.rejected) {
+    std::printf("  not a person: cluster of %d cells at x %.3f z %.3f m, top %.2f m: %s\n",
+                c.cells, c.x_m, c.z_m, c.top_m, pd::to_string(c.reason));
   }
 }
 

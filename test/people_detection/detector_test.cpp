@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "lineup/people_detection/detector.hpp"
@@ -472,4 +473,65 @@ TEST_CASE("front and back of a deep chest seen at an angle", "[people_detection]
   }
   CHECK(right_default >= total - 1);
   CHECK(right_default > right_equal);
+}
+
+// Every cluster the person checks turn down is reported with the first check it failed and the
+// measurements taken so far, at the cluster's place: clusters = people + rejected.
+TEST_CASE("turned-down clusters are reported with the check that failed", "[people_detection]") {
+  Fixture fx;
+  const Person p = lr::test::person(1, 2.5, 0.0, kPi, 7);
+  const auto ok = fx.run({p}, 7);
+  REQUIRE(ok.people.size() == 1);
+  CHECK(ok.rejected.empty());
+  CHECK(ok.clusters == 1);
+  const Truth t = truth_of(p, fx.frame);
+
+  struct Case {
+    const char* what;
+    void (*tweak)(pd::DetectorConfig&);
+    pd::Rejection reason;
+  };
+  const Case cases[] = {
+      {"top", [](pd::DetectorConfig& c) { c.min_person_top_m = 1.9; }, pd::Rejection::kTopOutOfRange},
+      {"head", [](pd::DetectorConfig& c) { c.max_head_width_m = 0.05; }, pd::Rejection::kHeadTooWide},
+      {"chest width", [](pd::DetectorConfig& c) { c.max_slice_width_m = 0.05; },
+       pd::Rejection::kChestTooWide},
+      {"chest score", [](pd::DetectorConfig& c) { c.min_chest_score = 1.5; }, pd::Rejection::kChestScore},
+  };
+  for (const Case& k : cases) {
+    pd::DetectorConfig c;
+    k.tweak(c);
+    fx.detector = pd::PeopleDetector(c);
+    const auto res = fx.run({p}, 7);
+    INFO(k.what);
+    CHECK(res.people.empty());
+    REQUIRE(res.rejected.size() == 1);
+    const pd::RejectedCluster& r = res.rejected[0];
+    CHECK(r.reason == k.reason);
+    CHECK(std::string(pd::to_string(r.reason)) != "unknown");
+    CHECK(std::hypot(r.x_m - t.x_m, r.z_m - t.z_m) < 0.25);  // the cells' mean: the front surface
+    CHECK(r.top_m == Approx(p.body.height_m).margin(0.06));
+    CHECK(r.cells >= c.min_cluster_cells);
+    if (k.reason == pd::Rejection::kChestScore) {
+      CHECK(r.chest_score > 0.3);
+      CHECK(r.chest_score < 1.5);
+      CHECK(r.neck_width_m > 0.0);
+      CHECK(r.neck_width_m < r.chest_width_m);
+    }
+    if (k.reason == pd::Rejection::kHeadTooWide) CHECK(r.head_width_m > 0.05);
+  }
+
+  // Furniture of person height: every cluster is accounted for.
+  fx.detector = pd::PeopleDetector(pd::DetectorConfig{});
+  fx.scene = lr::StaticScene(lr::test::room_map(10.0, 8.0, -2.0, -4.0),
+                             {lr::Box{Pose2{2.2, 0.6, 0.3}, 0.3, 0.3, 1.75, 5},
+                              lr::Box{Pose2{2.8, -0.8, 0.0}, 0.9, 0.35, 1.8, 6}});
+  const auto res = fx.run({p}, 9);
+  CHECK(res.clusters == static_cast<int>(res.people.size() + res.rejected.size()));
+  CHECK(!res.rejected.empty());
+  for (const auto& r : res.rejected) {
+    CHECK(std::isfinite(r.x_m));
+    CHECK(std::isfinite(r.z_m));
+    CHECK(r.reason != pd::Rejection::kNotFinite);
+  }
 }

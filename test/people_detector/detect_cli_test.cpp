@@ -132,6 +132,23 @@ TEST_CASE("lineup detect --json finds the rendered people", "[detect_cli]") {
   INFO(r3.out);
   CHECK(r3.status == 0);
   CHECK(r3.out.find("status ok: 0 people") != std::string::npos);
+  CHECK(r3.out.find("not a person: cluster of") != std::string::npos);
+  CHECK(r3.out.find(": head_too_wide") != std::string::npos);
+  // In JSON, each turned-down cluster with its reason.
+  const Run r4 = run("detect --json --left " + pr.left.string() + " --right " + pr.right.string() +
+                     " --calib " + calib.string() + " --params " + params.string());
+  INFO(r4.out);
+  REQUIRE(r4.status == 0);
+  const YAML::Node j4 = YAML::Load(r4.out);
+  REQUIRE(j4["rejected"].IsSequence());
+  CHECK(j4["rejected"].size() == pr.people.size());
+  for (const auto& c : j4["rejected"]) {
+    CHECK(c["reason"].as<std::string>() == "head_too_wide");
+    CHECK(c["head_width_m"].as<double>() > 0.05);
+    CHECK(c["cells"].as<int>() > 0);
+  }
+  CHECK(j["rejected"].IsSequence());
+  CHECK(j["rejected"].size() == 0);
 }
 
 TEST_CASE("lineup detect refuses bad input with a clear message", "[detect_cli]") {

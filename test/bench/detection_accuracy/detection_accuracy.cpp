@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <string>
@@ -27,6 +28,7 @@
 #include <lineup/people_detection/detector_params.hpp>
 
 #include "bench_people.hpp"
+#include "lineup/sim/render/image_io.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
 #include "pcl_people.hpp"
 #include "plot.hpp"
@@ -56,6 +58,12 @@ struct Trial {
   double pcl_x_m = 0.0, pcl_z_m = 0.0, pcl_err_m = 0.0;
   int pcl_false = 0;
   double cpu_disparity_ms = 0.0, cpu_ours_ms = 0.0, cpu_pcl_ms = 0.0;
+  // Not detected: why, by the rejected cluster nearest the truth (miss_m away; "far_cluster:"
+  // before the reason when that is more than 0.5 m), else no_cluster.
+  std::string miss_reason;
+  pd::RejectedCluster miss;
+  double miss_m = 0.0;
+  int clusters = 0;
 };
 
 bool touches_border(const lr::StereoFrame& f, std::uint32_t id) {
@@ -158,6 +166,10 @@ int main(int argc, char** argv) {
                  "detector parameters, a YAML map with the people_detector component's keys "
                  "(--matcher, when given too, replaces its disparity settings)");
   app.add_flag("--no-pcl", no_pcl, "skip PCL's people module");
+  std::string dump_dir;
+  app.add_option("--dump-misses", dump_dir,
+                 "write the stereo pair of every missed person in view to this directory "
+                 "(miss_<frame>_{left,right}.png, for lineup detect --topdown)");
   app.add_flag("--quick", quick, "smoke run: a tiny grid");
   CLI11_PARSE(app, argc, argv);
   if (quick) {
@@ -251,6 +263,25 @@ int main(int argc, char** argv) {
               for (double v : {t.d.x_m, t.d.z_m, t.d.orientation_rad, t.d.confidence}) {
                 if (!std::isfinite(v)) broken = true;
               }
+            } else {
+              if (!dump_dir.empty() && t.in_view) {
+                std::filesystem::create_directories(dump_dir);
+                const std::string stem = dump_dir + "/miss_" + std::to_string(all.size());
+                lr::write_png(frame.left, stem + "_left.png");
+                lr::write_png(frame.right, stem + "_right.png");
+              }
+              t.miss_reason = "no_cluster";
+              t.clusters = res.clusters;
+              double best_m = std::numeric_limits<double>::infinity();
+              for (const pd::RejectedCluster& r : res.rejected) {
+                const double e_m = std::hypot(r.x_m - t.truth.x_m, r.z_m - t.truth.z_m);
+                if (e_m < best_m) {
+                  best_m = e_m;
+                  t.miss = r;
+                  t.miss_m = e_m;
+                  t.miss_reason = std::string(e_m > 0.5 ? "far_cluster:" : "") + pd::to_string(r.reason);
+                }
+              }
             }
             if (!no_pcl) {
               const det::PclResult pr = pcl.detect(disp, in.geometry, in.level);
@@ -332,7 +363,9 @@ int main(int argc, char** argv) {
            "det_z_m,depth_err_m,horiz_err_m,pos_err_m,orient_err_deg,facing,truth_facing,"
            "facing_right,confidence,pcl_detected,pcl_x_m,pcl_z_m,pcl_err_m,pcl_false,"
            "cpu_disparity_ms,cpu_ours_ms,cpu_pcl_ms,height_m,head_width_m,neck_width_m,chest_width_m,"
-           "chest_score,head_found,head_score,cluster_cells,head_offset_hough_m,head_offset_silhouette_m\n";
+           "chest_score,head_found,head_score,cluster_cells,head_offset_hough_m,head_offset_silhouette_m,"
+           "miss_reason,miss_top_m,miss_cells,miss_chest_width_m,miss_neck_width_m,miss_head_width_m,"
+           "miss_chest_score,miss_m,clusters\n";
     for (const Trial& t : all) {
       csv << t.shape << ',' << det::kShapes[static_cast<std::size_t>(t.shape)].name << ','
           << t.trial << ',' << t.distance_m << ',' << t.offset << ',' << t.lateral_m << ','
@@ -347,7 +380,10 @@ int main(int argc, char** argv) {
           << t.cpu_ours_ms << ',' << t.cpu_pcl_ms << ',' << t.d.height_m << ',' << t.d.head_width_m
           << ',' << t.d.neck_width_m << ',' << t.d.chest_width_m << ',' << t.d.chest.score << ','
           << t.d.head.found << ',' << t.d.head.score << ',' << t.d.cluster_cells << ','
-          << t.d.head_offset_hough_m << ',' << t.d.head_offset_silhouette_m << '\n';
+          << t.d.head_offset_hough_m << ',' << t.d.head_offset_silhouette_m << ','
+          << t.miss_reason << ',' << t.miss.top_m << ',' << t.miss.cells << ','
+          << t.miss.chest_width_m << ',' << t.miss.neck_width_m << ',' << t.miss.head_width_m
+          << ',' << t.miss.chest_score << ',' << t.miss_m << ',' << t.clusters << '\n';
     }
   }
 
@@ -446,6 +482,18 @@ int main(int argc, char** argv) {
   std::printf("  also: false persons in the %zu people frames: %d; mean |depth error| up to 3 m "
               "%.2f cm; p90 position error %.2f cm\n",
               all.size(), grid_false, 100.0 * det::mean(depth3), 100.0 * det::quantile(pos, 0.9));
+  {
+    // Why the people in view were missed: the check that turned down the cluster nearest them.
+    std::map<std::string, int> why;
+    for (const Trial& t : all) {
+      if (t.in_view && !t.detected) ++why[t.miss_reason];
+    }
+    if (!why.empty()) {
+      std::printf("  missed people in view, by reason:");
+      for (const auto& [reason, n] : why) std::printf(" %s %d;", reason.c_str(), n);
+      std::printf("\n");
+    }
+  }
   if (!no_pcl) {
     const double pcl_rate = in_view > 0 ? 100.0 * pcl_detected / in_view : 0.0;
     std::printf("PCL people (HeadBasedSubclustering) on the same clouds, vs ours:\n");

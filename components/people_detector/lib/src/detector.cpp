@@ -328,6 +328,22 @@ int find_root(std::vector<int>& parent, int i) {
 
 }  // namespace
 
+const char* to_string(Rejection r) {
+  switch (r) {
+    case Rejection::kTopOutOfRange: return "top_out_of_range";
+    case Rejection::kNoNeck: return "no_neck";
+    case Rejection::kFewChestPoints: return "few_chest_points";
+    case Rejection::kChestTooWide: return "chest_too_wide";
+    case Rejection::kNeckWideForChest: return "neck_wide_for_chest";
+    case Rejection::kHeadTooWide: return "head_too_wide";
+    case Rejection::kNeckWideForHead: return "neck_wide_for_head";
+    case Rejection::kChestScore: return "chest_score";
+    case Rejection::kCutOff: return "cut_off";
+    case Rejection::kNotFinite: return "not_finite";
+  }
+  return "unknown";
+}
+
 void DetectorConfig::validate() const {
   const auto& d = disparity;
   require(d.matcher == MatcherKind::kSgbm || d.matcher == MatcherKind::kBm, "disparity.matcher",
@@ -986,6 +1002,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   // Per cluster and row: extent and count.
   rows.assign(static_cast<std::size_t>(n_clusters) * nhs, Row{});
   std::vector<int> cells_of(static_cast<std::size_t>(n_clusters), 0);
+  std::vector<double> sum_x_of(static_cast<std::size_t>(n_clusters), 0.0);
+  std::vector<double> sum_z_of(static_cast<std::size_t>(n_clusters), 0.0);
   for_filled([&](int i, int ix, int ih) {
     const int k = part_of(root_cluster[static_cast<std::size_t>(find_root(parent, i))], ix);
     label[static_cast<std::size_t>(i)] = k;
@@ -994,7 +1012,10 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     r.min_ix = std::min(r.min_ix, ix);
     r.max_ix = std::max(r.max_ix, ix);
     ++r.count;
-    ++cells_of[static_cast<std::size_t>(k)];
+    const auto ku = static_cast<std::size_t>(k);
+    ++cells_of[ku];
+    sum_x_of[ku] += x_of(ix);
+    sum_z_of[ku] += map[static_cast<std::size_t>(i)];
   });
   result.clusters = n_clusters;
   result.timings.clustering = Clock::now() - t;
@@ -1064,8 +1085,20 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     }
     return sum / static_cast<double>(n);
   };
+  result.rejected.clear();
+  RejectedCluster rej;  // the measurements of the cluster being checked, so far
+  auto reject = [&](Rejection why) {
+    rej.reason = why;
+    result.rejected.push_back(rej);
+  };
   for (int k = 0; k < n_clusters; ++k) {
     t = Clock::now();
+    rej = {};
+    rej.cells = cells_of[static_cast<std::size_t>(k)];
+    if (rej.cells > 0) {
+      rej.x_m = sum_x_of[static_cast<std::size_t>(k)] / rej.cells;
+      rej.z_m = sum_z_of[static_cast<std::size_t>(k)] / rej.cells;
+    }
     int top = -1;
     for (int ih = nh - 1; ih >= 0; --ih) {
       if (row_of(k, ih).count > 0) {
@@ -1075,9 +1108,11 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     }
     if (top < 0) continue;
     const double top_h = h_of(top);
+    rej.top_m = top_h;
     // Clipped by the top of the map (a wall or the ceiling) or out of the person range.
     if (top >= nh - 2 || top_h < c.min_person_top_m || top_h > c.max_person_top_m) {
       levels_time += Clock::now() - t;
+      reject(Rejection::kTopOutOfRange);
       continue;
     }
     // Neck: the narrowest row (3-row mean of the extents) in the search window.
@@ -1100,6 +1135,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     }
     if (neck < 0) {
       levels_time += Clock::now() - t;
+      reject(Rejection::kNoNeck);
       continue;
     }
     const double neck_h = h_of(neck);
@@ -1108,19 +1144,30 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const std::vector<WPoint> chest_pts = slice(k, chest_h);
     const std::vector<WPoint> head_pts = slice(k, nose_h);
     levels_time += Clock::now() - t;
-    if (static_cast<int>(chest_pts.size()) < c.min_slice_points) continue;
+    if (static_cast<int>(chest_pts.size()) < c.min_slice_points) {
+      reject(Rejection::kFewChestPoints);
+      continue;
+    }
     double sx0 = chest_pts[0].x, sx1 = chest_pts[0].x;
     for (const auto& p : chest_pts) {
       sx0 = std::min(sx0, p.x);
       sx1 = std::max(sx1, p.x);
     }
-    if (sx1 - sx0 > c.max_slice_width_m) continue;
+    rej.chest_width_m = (sx1 - sx0) + cell;
+    if (sx1 - sx0 > c.max_slice_width_m) {
+      reject(Rejection::kChestTooWide);
+      continue;
+    }
     // Body shape: a head no wider than max_head_width_m on a neck clearly narrower than the
     // head and the chest. Furniture and walls of person height are as wide at the "neck" as
     // above and below it. Widths are row extents (the neck: the 3-row mean found above).
     const double chest_w = (sx1 - sx0) + cell;
     const double neck_w = best_w * cell;
-    if (neck_w > c.max_neck_to_chest_width * chest_w) continue;
+    rej.neck_width_m = neck_w;
+    if (neck_w > c.max_neck_to_chest_width * chest_w) {
+      reject(Rejection::kNeckWideForChest);
+      continue;
+    }
     double head_w = std::numeric_limits<double>::infinity();
     if (static_cast<int>(head_pts.size()) >= c.min_head_points) {
       // The head's width: the narrowest row from head_width_below_nose_m below the nose level
@@ -1129,8 +1176,13 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       const int head_from = std::max(
           neck + 1, nose - static_cast<int>(std::lround(c.head_width_below_nose_m / cell)));
       for (int ih = head_from; ih <= nose; ++ih) head_w = std::min(head_w, width(ih) * cell);
-      if (std::isfinite(head_w) &&
-          (head_w > c.max_head_width_m || neck_w > c.max_neck_to_head_width * head_w)) {
+      if (std::isfinite(head_w)) rej.head_width_m = head_w;
+      if (std::isfinite(head_w) && head_w > c.max_head_width_m) {
+        reject(Rejection::kHeadTooWide);
+        continue;
+      }
+      if (std::isfinite(head_w) && neck_w > c.max_neck_to_head_width * head_w) {
+        reject(Rejection::kNeckWideForHead);
         continue;
       }
     }
@@ -1142,7 +1194,11 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       head = hough_fit(head_pts, head_model, hough);
     }
     hough_time += Clock::now() - t;
-    if (!chest.ok || !(chest.score >= c.min_chest_score)) continue;
+    rej.chest_score = chest.ok ? chest.score : 0.0;
+    if (!chest.ok || !(chest.score >= c.min_chest_score)) {
+      reject(Rejection::kChestScore);
+      continue;
+    }
 
     Detection det;
     det.x_m = chest.x;
@@ -1250,7 +1306,13 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const double top_y_c = top_y * ct - top_z * st;
     const double top_z_c = top_y * st + top_z * ct;
     const bool cut_off = !(top_z_c > 0.0) || cy + f * top_y_c / top_z_c < c.top_margin_px;
-    if (finite && !cut_off) result.people.push_back(det);
+    if (!finite) {
+      reject(Rejection::kNotFinite);
+    } else if (cut_off) {
+      reject(Rejection::kCutOff);
+    } else {
+      result.people.push_back(det);
+    }
   }
   result.timings.body_levels = levels_time;
   result.timings.hough = hough_time;

@@ -248,12 +248,42 @@ struct StageTimings {
 
 enum class Status : std::uint8_t { kOk = 0, kBadInput = 1, kMatcherFailed = 2 };
 
+// Why a cluster of at least min_cluster_cells was not taken for a person: the first check of
+// stages 5-6 it failed.
+enum class Rejection : std::uint8_t {
+  kTopOutOfRange = 0,  // top outside min/max_person_top_m, or at the top of the map
+  kNoNeck,             // no row in the neck search window
+  kFewChestPoints,     // chest slice below min_slice_points
+  kChestTooWide,       // chest slice wider than max_slice_width_m
+  kNeckWideForChest,   // neck wider than max_neck_to_chest_width x chest
+  kHeadTooWide,        // head wider than max_head_width_m
+  kNeckWideForHead,    // neck wider than max_neck_to_head_width x head
+  kChestScore,         // no chest fit, or its score below min_chest_score
+  kCutOff,             // its top touches the top of the image (top_margin_px)
+  kNotFinite,          // a non-finite value in the detection (never published)
+};
+const char* to_string(Rejection r);
+
+struct RejectedCluster {
+  Rejection reason = Rejection::kTopOutOfRange;
+  double x_m = 0.0;  // mean of the cluster's cells, level frame (x right, z forward)
+  double z_m = 0.0;
+  double top_m = 0.0;  // highest cell above the floor
+  int cells = 0;
+  // Filled as far as the checks got (0 before): widths of the chest slice, neck and head.
+  double chest_width_m = 0.0;
+  double neck_width_m = 0.0;
+  double head_width_m = 0.0;
+  double chest_score = 0.0;
+};
+
 struct DetectionResult {
   Status status = Status::kOk;
   std::string reason;  // why, when status != kOk
   std::vector<Detection> people;
   StageTimings timings;
   int clusters = 0;      // clusters above min_cluster_cells, before the person checks
+  std::vector<RejectedCluster> rejected;  // the clusters the person checks turned down
   int map_cells = 0;     // filled cells of the smoothed distance map
 };
 
