@@ -334,6 +334,12 @@ TEST_CASE("bad input never crashes and never gives NaN", "[people_detection]") {
     c = {};
     c.chest_semi_minor_m = 0.3;
     CHECK_THROWS_WITH(pd::PeopleDetector(c), Catch::Contains("chest_semi_major_m"));
+    c = {};
+    c.disparity.bm_prefilter_cap = 0;
+    CHECK_THROWS_WITH(pd::PeopleDetector(c), Catch::Contains("bm_prefilter_cap"));
+    c = {};
+    c.disparity.bm_texture_threshold = -1;
+    CHECK_THROWS_WITH(pd::PeopleDetector(c), Catch::Contains("bm_texture_threshold"));
   }
 }
 

@@ -357,6 +357,8 @@ void DetectorConfig::validate() const {
           "disparity.uniqueness_ratio_pct", "0..100");
   require(d.speckle_window_px >= 0, "disparity.speckle_window_px", ">= 0");
   require(d.speckle_range_px >= 0, "disparity.speckle_range_px", ">= 0");
+  require(d.bm_texture_threshold >= 0, "disparity.bm_texture_threshold", ">= 0");
+  require(d.bm_prefilter_cap >= 1 && d.bm_prefilter_cap <= 63, "disparity.bm_prefilter_cap", "1..63");
   require(d.sgbm_mode == SgbmMode::kSgbm || d.sgbm_mode == SgbmMode::kHh ||
               d.sgbm_mode == SgbmMode::kSgbm3Way || d.sgbm_mode == SgbmMode::kHh4,
           "disparity.sgbm_mode", "sgbm, hh, sgbm_3way or hh4");

@@ -49,7 +49,8 @@ DisparityMatcher::DisparityMatcher(const DisparityConfig& config) : impl_(std::m
     bm->setSpeckleWindowSize(config.speckle_window_px);
     bm->setSpeckleRange(config.speckle_range_px);
     bm->setDisp12MaxDiff(config.disp12_max_diff_px);
-    bm->setTextureThreshold(10);
+    bm->setTextureThreshold(config.bm_texture_threshold);
+    bm->setPreFilterCap(config.bm_prefilter_cap);
     impl_->matcher = bm;
   }
 }

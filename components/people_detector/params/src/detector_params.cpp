@@ -57,6 +57,10 @@ DetectorConfig detector_config_from(Parameters& p) {
                                             "speckle filter region, px (0 = off)");
   d.speckle_range_px = p.get_in_range<int>("speckle_range_px", d.speckle_range_px, 0, 64,
                                            "speckle filter disparity range, px");
+  d.bm_texture_threshold = p.get_in_range<int>("bm_texture_threshold", d.bm_texture_threshold, 0,
+                                               100000, "bm: least block texture, else invalid (0 = off)");
+  d.bm_prefilter_cap = p.get_in_range<int>("bm_prefilter_cap", d.bm_prefilter_cap, 1, 63,
+                                           "bm: prefilter clip level");
   d.disp12_max_diff_px = p.get_in_range<int>("disp12_max_diff_px", d.disp12_max_diff_px, -1, 64,
                                              "left-right consistency, px (-1 = off)");
 

@@ -61,6 +61,10 @@ struct DisparityConfig {
   int speckle_range_px = 2;        // px
   int disp12_max_diff_px = 1;      // left-right check; < 0 = off
   SgbmMode sgbm_mode = SgbmMode::kSgbm;  // StereoSGBM only
+  // StereoBM only: blocks whose summed prefiltered texture is below this are left invalid
+  // (0 keeps every block), and the prefilter's clip level (1..63).
+  int bm_texture_threshold = 10;
+  int bm_prefilter_cap = 31;
   // Smallest disparity searched, px (in the matched pair's pixels); the range searched is
   // min_disparity_px .. min_disparity_px + num_disparities - 1. 0 reaches to infinity.
   int min_disparity_px = 0;
