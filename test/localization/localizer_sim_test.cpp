@@ -66,16 +66,14 @@ TEST_CASE("in the simulator, nav/pose converges from a start 0.5 m and 20 degree
     truth[g.header().stamp_ns()] = latest_truth;
     have_truth = true;
   });
+  // Poses are matched with the truth of the same stamp after the run: a pose may arrive before
+  // the truth sample of its simulator step does (more often the quieter the machine).
+  std::vector<lineup::msg::PoseEstimate> poses;
   auto pose_sub = obs.context.subscribe(lineup::topics::kNavPose, [&](const lineup::msg::PoseEstimate& e) {
     std::lock_guard<std::mutex> lock(m);
     pose_stamps.push_back(e.header().stamp_ns());
     if (!first_pose) first_pose = e;
-    const auto it = truth.find(e.header().stamp_ns());
-    if (it == truth.end()) return;
-    const auto& t = it->second;
-    errors.push_back({static_cast<double>(e.header().stamp_ns()) * 1e-9,
-                      std::hypot(e.pose().x_m() - t.x_m, e.pose().y_m() - t.y_m),
-                      std::abs(geom::wrap_angle(e.pose().theta_rad() - t.theta_rad)), e.localized() == 1});
+    poses.push_back(e);
   });
   auto corr_sub = obs.context.subscribe(lineup::topics::kNavMapOdom, [&](const lineup::msg::PoseEstimate&) {
     std::lock_guard<std::mutex> lock(m);
@@ -116,6 +114,15 @@ TEST_CASE("in the simulator, nav/pose converges from a start 0.5 m and 20 degree
   REQUIRE(driver.done());  // the whole route was driven (within 45 s of wall time)
 
   std::lock_guard<std::mutex> lock(m);
+  for (const auto& e : poses) {
+    const auto it = truth.find(e.header().stamp_ns());
+    if (it == truth.end()) continue;
+    const auto& t = it->second;
+    errors.push_back({static_cast<double>(e.header().stamp_ns()) * 1e-9,
+                      std::hypot(e.pose().x_m() - t.x_m, e.pose().y_m() - t.y_m),
+                      std::abs(geom::wrap_angle(e.pose().theta_rad() - t.theta_rad)), e.localized() == 1});
+  }
+  INFO("poses " << poses.size() << ", truths " << truth.size() << ", matched " << errors.size());
   REQUIRE(errors.size() > 200);
   // At the start (before the first update) the filter knows it is not localized, and it is about
   // 0.5 m off the true start, lab_home (5, 11).
