@@ -243,27 +243,34 @@ TEST_CASE("a hat, two people close together, three people", "[people_detection]"
   }
 }
 
+// Five noise seeds of one scene: a single seed's error is partly luck (one of them puts the
+// chest 5.4 cm off with slice_column_mean, the others within 1.3 cm).
 TEST_CASE("a tilted camera: positions and orientation in the level frame", "[people_detection]") {
   Fixture fx;
   const double tilt = 0.15;  // rad, looking down
   const Person p = lr::test::person(1, 2.5, -0.2, kPi * 0.75, 31);
-  const auto res = fx.run({p}, 7, tilt);
-  check_finite(res);
-  const Truth t = truth_of(p, fx.frame, tilt);
-  const pd::Detection* d = match(res, t);
-  REQUIRE(d != nullptr);
-  CHECK(res.people.size() == 1);
-  const double pe = std::hypot(d->x_m - t.x_m, d->z_m - t.z_m);
-  const double oe = angle_error(d->orientation_rad, t.orientation_rad);
-  std::printf("[detect] tilt %.2f rad: pos err %.1f cm ori err %.1f deg height %.2f m\n", tilt,
-              pe * 100, oe * 180 / kPi, d->height_m);
-  CHECK(pe <= 0.05);
-  CHECK(oe <= 20.0 * kPi / 180);
-  CHECK(d->height_m == Approx(1.70).margin(0.05));
-  // The camera-frame point is the level-frame point turned back.
-  const lr::Vec3 back = level_of({d->p_C_x_m, d->p_C_y_m, d->p_C_z_m}, tilt);
-  CHECK(back.x == Approx(d->x_m).margin(1e-9));
-  CHECK(back.z == Approx(d->z_m).margin(1e-9));
+  std::vector<double> pos_err, ori_err;
+  for (std::uint64_t seed = 7; seed < 12; ++seed) {
+    const auto res = fx.run({p}, seed, tilt);
+    check_finite(res);
+    const Truth t = truth_of(p, fx.frame, tilt);
+    const pd::Detection* d = match(res, t);
+    REQUIRE(d != nullptr);
+    CHECK(res.people.size() == 1);
+    pos_err.push_back(std::hypot(d->x_m - t.x_m, d->z_m - t.z_m));
+    ori_err.push_back(angle_error(d->orientation_rad, t.orientation_rad));
+    std::printf("[detect] tilt %.2f rad, seed %d: pos err %.1f cm ori err %.1f deg height %.2f m\n",
+                tilt, static_cast<int>(seed), pos_err.back() * 100, ori_err.back() * 180 / kPi,
+                d->height_m);
+    CHECK(d->height_m == Approx(1.70).margin(0.05));
+    // The camera-frame point is the level-frame point turned back.
+    const lr::Vec3 back = level_of({d->p_C_x_m, d->p_C_y_m, d->p_C_z_m}, tilt);
+    CHECK(back.x == Approx(d->x_m).margin(1e-9));
+    CHECK(back.z == Approx(d->z_m).margin(1e-9));
+  }
+  CHECK(median(pos_err) <= 0.03);
+  CHECK(*std::max_element(pos_err.begin(), pos_err.end()) <= 0.08);
+  CHECK(median(ori_err) <= 20.0 * kPi / 180);
 }
 
 TEST_CASE("an empty scene gives no person", "[people_detection]") {

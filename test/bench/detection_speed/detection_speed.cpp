@@ -20,6 +20,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include <lineup/people_detection/detector_params.hpp>
+
 #include "bench_people.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
 #include "pcl_people.hpp"
@@ -68,7 +70,19 @@ int main(int argc, char** argv) {
                  "optionally with _half (pair downscaled by 2) and/or _cut (1.0-4.6 m)");
   app.add_flag("--no-pcl", no_pcl, "skip PCL's people module");
   app.add_flag("--quick", quick, "smoke run: 2 frames, sgbm and bm_half");
+  std::string params_file;
+  app.add_option("--params", params_file,
+                 "detector parameters, a YAML map with the people_detector component's keys (each "
+                 "configuration of --matchers replaces its disparity settings)")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
+  pd::DetectorConfig base_config;
+  try {
+    base_config = pd::detector_config_from_file(params_file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "--params: %s\n", e.what());
+    return 2;
+  }
   if (quick) {
     frames = 2;
     matchers = "sgbm,bm_half";
@@ -113,7 +127,7 @@ int main(int argc, char** argv) {
   }
   for (const std::string& name : names) {
     const bool first = name == names.front();
-    pd::DetectorConfig config;
+    pd::DetectorConfig config = base_config;
     if (!det::apply_matcher_name(name, config.disparity)) {
       std::fprintf(stderr, "--matchers: unknown configuration '%s'\n", name.c_str());
       return 2;

@@ -469,6 +469,8 @@ struct PeopleDetector::Impl {
   std::vector<int> col_top;                // per cluster and column: the highest row, -1 none
   std::vector<float> top_depths;           // body levels: depths of a cluster's top row
   std::vector<float> near_scratch;         // body levels: depths of a few rows of a cluster
+  std::vector<double> col_sum;             // slices: per column, depth sum and cell count
+  std::vector<int> col_n;
   struct Row {
     int min_ix = std::numeric_limits<int>::max();
     int max_ix = -1;
@@ -1029,22 +1031,46 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     return rows[static_cast<std::size_t>(k) * nhs + static_cast<std::size_t>(ih)];
   };
   // The cluster's cells within slice_half_height_m of a level.
-  auto slice = [&](int k, double level_h) {
+  // With slice_column_mean, one point per column: the mean depth of its cells in the slice,
+  // weighted by their number (fewer Hough votes, less depth noise). `cells` counts the cells.
+  auto slice = [&](int k, double level_h, int& cells) {
     std::vector<WPoint> pts;
+    cells = 0;
     const int ih0 = std::max(0, static_cast<int>(std::floor(
                                     (level_h - c.slice_half_height_m - c.min_height_m) / cell)));
     const int ih1 = std::min(nh - 1, static_cast<int>(std::floor(
                                          (level_h + c.slice_half_height_m - c.min_height_m) / cell)));
+    int lo = std::numeric_limits<int>::max(), hi = -1;
     for (int ih = ih0; ih <= ih1; ++ih) {
       const Row& r = row_of(k, ih);
       if (r.count == 0) continue;
+      lo = std::min(lo, r.min_ix);
+      hi = std::max(hi, r.max_ix);
       for (int ix = r.min_ix; ix <= r.max_ix; ++ix) {
         const auto i = static_cast<std::size_t>(idx(ix, ih));
-        if (map[i] > 0.0f && label[i] == k) pts.push_back({x_of(ix), map[i], 1.0f});
+        if (!(map[i] > 0.0f && label[i] == k)) continue;
+        ++cells;
+        if (c.slice_column_mean) {
+          col_sum[static_cast<std::size_t>(ix)] += map[i];
+          ++col_n[static_cast<std::size_t>(ix)];
+        } else {
+          pts.push_back({x_of(ix), map[i], 1.0f});
+        }
+      }
+    }
+    if (c.slice_column_mean) {
+      for (int ix = lo; ix <= hi; ++ix) {
+        const auto u = static_cast<std::size_t>(ix);
+        if (col_n[u] == 0) continue;
+        pts.push_back({x_of(ix), col_sum[u] / col_n[u], static_cast<float>(col_n[u])});
+        col_sum[u] = 0.0;
+        col_n[u] = 0;
       }
     }
     return pts;
   };
+  col_sum.assign(static_cast<std::size_t>(nx), 0.0);
+  col_n.assign(static_cast<std::size_t>(nx), 0);
   // The midpoint of the cluster's outermost cells, averaged over the rows within band_m of a
   // level: the centre of a round body part seen from one side (its silhouette points are
   // where the line of sight grazes it), independent of its size.
@@ -1143,10 +1169,11 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const double neck_h = h_of(neck);
     const double nose_h = 0.5 * (top_h + neck_h);
     const double chest_h = neck_h - c.chest_below_neck_m;
-    const std::vector<WPoint> chest_pts = slice(k, chest_h);
-    const std::vector<WPoint> head_pts = slice(k, nose_h);
+    int chest_cells = 0, head_cells = 0;
+    const std::vector<WPoint> chest_pts = slice(k, chest_h, chest_cells);
+    const std::vector<WPoint> head_pts = slice(k, nose_h, head_cells);
     levels_time += Clock::now() - t;
-    if (static_cast<int>(chest_pts.size()) < c.min_slice_points) {
+    if (chest_cells < c.min_slice_points) {
       reject(Rejection::kFewChestPoints);
       continue;
     }
@@ -1171,7 +1198,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       continue;
     }
     double head_w = std::numeric_limits<double>::infinity();
-    if (static_cast<int>(head_pts.size()) >= c.min_head_points) {
+    if (head_cells >= c.min_head_points) {
       // The head's width: the narrowest row from head_width_below_nose_m below the nose level
       // up to it (below a hat's brim).
       const int nose = static_cast<int>(std::floor((nose_h - c.min_height_m) / cell));
@@ -1192,7 +1219,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     t = Clock::now();
     const HoughFit chest = hough_fit(chest_pts, chest_model, hough);
     HoughFit head;
-    if (static_cast<int>(head_pts.size()) >= c.min_head_points) {
+    if (head_cells >= c.min_head_points) {
       head = hough_fit(head_pts, head_model, hough);
     }
     hough_time += Clock::now() - t;

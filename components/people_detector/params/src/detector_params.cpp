@@ -109,6 +109,8 @@ DetectorConfig detector_config_from(Parameters& p) {
                                                 1.0, "chest slice below the neck, m");
   c.slice_half_height_m = p.get_in_range<double>("slice_half_height_m", c.slice_half_height_m,
                                                  0.0, 0.5, "half height of the chest and nose slices, m");
+  c.slice_column_mean = p.get<bool>("slice_column_mean", c.slice_column_mean,
+                                    "Hough on one point per slice column (mean depth) instead of every cell");
   c.min_slice_points = p.get_in_range<int>("min_slice_points", c.min_slice_points, 3, 100000,
                                            "fewest chest slice points for a detection");
   c.max_slice_width_m = p.get_in_range<double>("max_slice_width_m", c.max_slice_width_m, 0.05,

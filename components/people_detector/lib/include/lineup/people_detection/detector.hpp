@@ -113,6 +113,9 @@ struct DetectorConfig {
   double neck_search_to_m = 0.55;    // ... to this far (hats included)
   double chest_below_neck_m = 0.20;
   double slice_half_height_m = 0.015;  // chest and nose slices: rows within this of the level
+  // The Hough fits take one point per column of a slice (its cells' mean depth, weighted by
+  // their number) instead of every cell.
+  bool slice_column_mean = true;
   int min_slice_points = 12;           // fewer points in the chest slice: no detection
   double max_slice_width_m = 0.9;      // a wider chest slice is not a person
   // Body shape (against furniture and walls of person height, which are as wide at the "neck"
