@@ -433,6 +433,44 @@ TEST_CASE("side view: the head is joined to the body", "[people_detection]") {
   for (const auto& d : res.people) CHECK(d.height_m < p.body.height_m - 0.15);
 }
 
+// A short slim person (1.55 m, shoulders 0.39 m, chest 0.21 m) seen from the side at 1.5 m: the
+// arm is a cluster apart, the body keeps ~1300 cells and the head ~400. The head is joined to a
+// body of min_body_cells (1000) and the two pass min_cluster_cells (1500) together; a body had
+// to reach 1500 alone before (min_body_cells = min_cluster_cells), and such people were missed.
+TEST_CASE("a slim person seen from the side at 1.4-1.6 m: the head joins a small body", "[people_detection]") {
+  Fixture fx;
+  int found = 0, found_before = 0, n = 0;
+  pd::DetectorConfig before;
+  before.min_body_cells = before.min_cluster_cells;
+  pd::PeopleDetector old_detector(before);
+  for (const double theta : {kPi / 2, -kPi / 2}) {
+    for (const double y : {-0.35, 0.0, 0.35}) {
+      for (const double x : {1.4, 1.5, 1.6}) {
+      Person p = lr::test::person(1, x, y, theta, 71);
+      p.body.height_m = 1.55;
+      p.body.shoulder_width_m = 0.39;
+      p.body.chest_depth_m = 0.21;
+      p.body.head_radius_m = 0.088;
+      const auto res = fx.run({p}, 71 + n);
+      check_finite(res);
+      const Truth t = truth_of(p, fx.frame);
+      found += match(res, t) != nullptr ? 1 : 0;
+      pd::MonoImageView l{fx.frame.left.width, fx.frame.left.height, fx.frame.left.data};
+      pd::MonoImageView r{fx.frame.right.width, fx.frame.right.height, fx.frame.right.data};
+      pd::StereoGeometry g{fx.frame.intrinsics.fx_px, fx.frame.intrinsics.cx_px, fx.frame.intrinsics.cy_px,
+                           fx.frame.baseline_m};
+      const pd::CameraLevel level{fx.frame.X_WCL.translation_m.z, 0.0};
+      found_before += match(old_detector.detect(l, r, g, level), t) != nullptr ? 1 : 0;
+      ++n;
+      }
+    }
+  }
+  std::printf("[detect] slim side views at 1.4-1.6 m: %d of %d found (%d with bodies of 1500 cells)\n", found, n,
+              found_before);
+  CHECK(found * 6 >= n * 5);          // measured 15 of 18
+  CHECK(found >= found_before + 2);  // measured 12 of 18 before
+}
+
 // A tall person near the camera: the head is just in view. The cut-off guard measures the top
 // at the top cells' own depth (not at the front of the chest), so they are kept.
 TEST_CASE("a tall person at 1.5 m with the head just in view is kept", "[people_detection]") {

@@ -383,6 +383,8 @@ void DetectorConfig::validate() const {
           "cell_m..10 cell_m");
   require(min_cluster_cells >= 1, "min_cluster_cells", ">= 1");
   require(head_min_cells >= 1, "head_min_cells", ">= 1");
+  require(min_body_cells >= 1 && min_body_cells <= min_cluster_cells, "min_body_cells",
+          "1..min_cluster_cells");
   require(std::isfinite(split_min_separation_m) && split_min_separation_m >= cell_m,
           "split_min_separation_m", ">= cell_m");
   require(std::isfinite(split_min_dip_m) && split_min_dip_m >= cell_m, "split_min_dip_m",
@@ -861,9 +863,10 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   // Heads resting on a body. Seen from the side, the shoulder and the arm are 10-20 cm nearer
   // the camera than the neck and the head, so the head and neck make a cluster of their own,
   // too small to be kept. A cluster of at least head_min_cells whose lowest row lies within
-  // head_join_gap_m of the top row of a kept cluster, above the top row's extent and within
-  // head_join_depth_m of its depth, is joined to it.
-  if (c.head_min_cells < c.min_cluster_cells) {
+  // head_join_gap_m of the top row of a body (at least min_body_cells), above the top row's
+  // extent and within head_join_depth_m of its depth, is joined to it; min_cluster_cells is
+  // then judged on the joined cluster.
+  if (c.head_min_cells < c.min_body_cells) {
     struct Blob {
       int root = -1;
       int lo_ix = std::numeric_limits<int>::max(), hi_ix = -1;
@@ -881,7 +884,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
         root_cluster[iu] = static_cast<int>(blobs.size());
         Blob b;
         b.root = i;
-        b.big = size[iu] >= c.min_cluster_cells;
+        b.big = size[iu] >= c.min_body_cells;
         blobs.push_back(b);
       } else if (parent[iu] == i) {
         root_cluster[iu] = -1;

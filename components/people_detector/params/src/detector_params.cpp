@@ -86,6 +86,8 @@ DetectorConfig detector_config_from(Parameters& p) {
                                             "3-D distance that links two cells into a cluster, m");
   c.min_cluster_cells = p.get_in_range<int>("min_cluster_cells", c.min_cluster_cells, 1, 1000000,
                                             "smaller clusters are dropped, cells");
+  c.min_body_cells = p.get_in_range<int>("min_body_cells", c.min_body_cells, 1, 1000000,
+                                        "a cluster this big takes a head resting on it, cells");
   c.head_min_cells = p.get_in_range<int>("head_min_cells", c.head_min_cells, 1, 1000000,
                                          "smallest cluster joined to the body below it as a head, cells");
   c.head_join_gap_m = p.get_in_range<double>("head_join_gap_m", c.head_join_gap_m, 0.0, 0.5,

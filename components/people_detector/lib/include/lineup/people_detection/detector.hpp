@@ -95,9 +95,13 @@ struct DetectorConfig {
   int min_cluster_cells = 1500;    // smaller clusters are dropped (a person is ~6000 cells)
   // A smaller cluster (a head seen from the side: the shoulder is 10-20 cm nearer the camera
   // than the head) of at least head_min_cells cells whose lowest row lies within
-  // head_join_gap_m of a kept cluster's top row, above its extent, and within head_join_depth_m
-  // of its depth there, is joined to it. head_min_cells >= min_cluster_cells: never.
+  // head_join_gap_m of the top row of a body (a cluster of at least min_body_cells), above its
+  // extent, and within head_join_depth_m of its depth there, is joined to it; the joined cluster
+  // is kept if it reaches min_cluster_cells (a slim person seen from the side at 1.5 m: a body
+  // of ~1300 cells, the arm split off, and a head of ~400). head_min_cells >= min_body_cells:
+  // never.
   int head_min_cells = 150;
+  int min_body_cells = 1000;
   double head_join_gap_m = 0.08;
   double head_join_depth_m = 0.35;
   // A cluster whose top profile (highest row per column) has two peaks above min_person_top_m
