@@ -18,15 +18,15 @@
 // | speech/request    | out | msg::SpeechRequest   | event   | on demand                 | "Excuse me, are you in line?" |
 // | line/status       | out | msg::LineStatus      | state   | on change and 2 Hz        | LINE_STATE_*, people_ahead, detail |
 // | line/estimate     | out | msg::LineEstimate    | state   | 2 Hz while a task runs    | frame "map": members, end of line, direction |
-// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz and on change        | camera_rate_hz while looking and joining, driving_camera_rate_hz while driving to look, in_line_camera_rate_hz in line; else 0 |
+// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz and on change        | camera_rate_hz while looking, joining_camera_rate_hz while driving into the line, driving_camera_rate_hz while driving to look, in_line_camera_rate_hz in line; else 0 |
 //
 // Parameters (docs/components/stand_in_line.md): paper_mode (false), personal_space_file
 // ("personal_space.yaml", relative to config/), max_speed_mps (0.20), max_omega_radps (0.6),
 // observe_offset_m (1.5), observe_side (0 = the robot's side), look_frames (3), join_fraction
 // (0.5), stall_s (12), answer_wait_s (8), front_reaction_s (3), peek_aside_m (0.5), peek_interval_s (60),
 // control_rate_hz (10), pose_timeout_s (5),
-// camera_rate_hz (100: as fast as the camera goes), driving_camera_rate_hz (2),
-// in_line_camera_rate_hz (2).
+// camera_rate_hz (100: as fast as the camera goes), joining_camera_rate_hz (2.5),
+// driving_camera_rate_hz (2), in_line_camera_rate_hz (2).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -130,6 +130,9 @@ class StandInLine final : public lineup::Component {
     driving_camera_rate_hz_ = p.get_in_range<double>(
         "driving_camera_rate_hz", 2.0, 0.0, 1000.0,
         "stereo pairs asked for while driving to the observation point or down the line between looks, Hz");
+    joining_camera_rate_hz_ = p.get_in_range<double>(
+        "joining_camera_rate_hz", 2.5, 0.0, 1000.0,
+        "stereo pairs asked for while driving into the line (the spot is watched), Hz");
     in_line_camera_rate_hz_ = p.get_in_range<double>(
         "in_line_camera_rate_hz", 2.0, 0.0, 1000.0,
         "stereo pairs asked for while waiting in line, Hz (the one in front is followed by laser and sonar)");
@@ -212,16 +215,18 @@ class StandInLine final : public lineup::Component {
   }
 
  private:
-  // The camera is needed while the line is looked at: every pair while a look counts frames and
-  // while joining (the spot is watched), fewer while driving to the next look (people in the way)
-  // and in line (whether the one in front is in line, who leaves ahead); none otherwise.
+  // The camera is needed while the line is looked at: every pair while a look counts frames,
+  // fewer while driving into the line (the spot is watched: 2.5 Hz is every other pair of the
+  // simulated 5 Hz camera, a walker moves < 0.45 m, the track gate, between two), while driving to
+  // the next look (people in the way) and in line (whether the one in front is in line, who
+  // leaves ahead); none otherwise.
   double wanted_camera_rate_hz() const {
     switch (behavior_->state()) {
       case line::State::kApproaching:
       case line::State::kSearching:
         return behavior_->looking() ? camera_rate_hz_ : driving_camera_rate_hz_;
       case line::State::kJoining:
-        return camera_rate_hz_;
+        return behavior_->looking() ? camera_rate_hz_ : joining_camera_rate_hz_;
       case line::State::kInLine:
         return in_line_camera_rate_hz_;
       default:
@@ -441,6 +446,7 @@ class StandInLine final : public lineup::Component {
   lineup::Publisher<msg::CameraDemand> demand_pub_;
   double camera_rate_hz_ = 100.0;
   double in_line_camera_rate_hz_ = 2.0;
+  double joining_camera_rate_hz_ = 2.5;
   double driving_camera_rate_hz_ = 2.0;
   double demanded_hz_ = -1.0;  // the rate last published
   std::uint64_t demand_seq_ = 0;

@@ -159,6 +159,36 @@ TEST_CASE("behaviour: nobody at the point of service: takes the head of the line
   }
 }
 
+// Seed 9111 of the trial suite: the head of the line had just been served and the next one had
+// not moved up yet; from beside the point of service the camera saw nobody, and the robot took
+// the head of a line of five. Now it looks down the line first.
+TEST_CASE("behaviour: nobody at the point of service but a line behind it: joins the line",
+          "[behavior]") {
+  // Whole people are found only well inside the image: a camera of 0.9 rad (52 deg) here, so
+  // that from beside the point of service the first look (0.45 m down the line) misses the
+  // first in line at 1.5 m.
+  FakeDetectorConfig camera = exact_detector();
+  camera.fov_rad = 0.9;
+  for (bool paper : {false, true}) {
+    INFO("paper_mode " << paper);
+    BehaviorConfig cfg = mode(paper);
+    cfg.camera_fov_rad = camera.fov_rad;
+    Rig rig(cfg, {0.0, -1.5, kPi / 2}, camera);
+    rig.people = straight_line(3, 0.9, -1.5);  // x = -1.5, -2.4, -3.3
+    rig.b.start(kPos, 0.0);
+    REQUIRE(rig.run_until([&] { return rig.b.state() == State::kJoining; }, 60.0));
+    if (paper) {
+      // The paper's robot looks once, sees nobody at the point of service and takes the head.
+      CHECK(rig.b.line().members.empty());
+      continue;
+    }
+    REQUIRE(rig.run_until_state(State::kInLine, 200.0));
+    CHECK(rig.b.line().members.size() == 3);
+    CHECK(rig.robot.x_m == Approx(-4.15).margin(0.2));
+    CHECK(std::abs(rig.robot.y_m) < 0.2);
+  }
+}
+
 TEST_CASE("behaviour: a short line in view: joins behind the last at the mean spacing", "[behavior]") {
   for (bool paper : {true, false}) {
     INFO("paper_mode " << paper);
@@ -244,6 +274,61 @@ TEST_CASE("behaviour: a bystander in the way into the line: goes round them (not
   CHECK(std::abs(rig.robot.y_m) < 0.15);
   CHECK(nearest > 0.45);
   CHECK(detoured);
+}
+
+// Seed 9105 of the trial suite: a bystander stood on the robot's way from the observation point,
+// where it would go to enter the line from the side, 0.8 m ahead of it: nearer than the camera
+// sees whole people, and with the head turned to the spot. The robot was blocked for good.
+// Now, blocked, it looks ahead; a bystander on its way is gone round, and one standing on the
+// waypoint beside the spot makes it drive on to the spot itself.
+TEST_CASE("behaviour: a bystander on the way from the observation point: goes round or past them",
+          "[behavior][bystander]") {
+  struct Case {
+    const char* what;
+    int in_line;
+    double gap_m;
+    Pose2 bystander;
+    double x_end_m;
+    double camera_min_range_m;
+  };
+  const Case cases[] = {
+      // Two in line, the bystander on the waypoint beside the spot behind the second, facing the
+      // line (the trial's layout); another one near the end, off the axis.
+      {"on the waypoint beside the spot", 2, 0.8, {-1.78, -1.57, 1.68}, -1.65, 0.6},
+      // The same with a camera that sees people from 1 m on (the simulated stereo: nearer, the
+      // head leaves the image): blocked 0.8 m from them, the robot backs off to see them.
+      {"on the waypoint, seen from 1 m on", 2, 0.8, {-1.78, -1.57, 1.68}, -1.65, 1.0},
+      // Five in line: the bystander on the way down the line to the next observation point.
+      {"on the way down a long line", 5, 0.9, {-1.3, -1.5, kPi / 2}, -4.45, 0.6},
+  };
+  for (const Case& k : cases) {
+    INFO(k.what);
+    FakeDetectorConfig camera = exact_detector();
+    camera.min_range_m = k.camera_min_range_m;
+    BehaviorConfig cfg = mode(false);
+    cfg.camera_min_range_m = k.camera_min_range_m;  // what the behaviour expects to see
+    Rig rig(cfg, {0.0, -1.5, kPi / 2}, camera);
+    rig.people = straight_line(k.in_line, k.gap_m);
+    const TruePerson bystander{k.bystander, 9};
+    rig.people.push_back(bystander);
+    if (k.in_line == 2) rig.people.push_back({{-2.55, 0.45, 0.55}, 8});
+    rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+    rig.b.start(kPos, 0.0);
+    double nearest = 10.0;
+    bool backed_off = false;
+    REQUIRE(rig.run_until(
+        [&] {
+          nearest = std::min(nearest, norm(position(rig.robot) - position(bystander.pose)));
+          backed_off = backed_off || rig.b.detail().find("backing off") != std::string::npos;
+          return rig.b.state() == State::kInLine;
+        },
+        300.0));
+    CHECK(backed_off == (k.camera_min_range_m > 0.9));
+    CHECK(rig.b.line().members.size() == static_cast<std::size_t>(k.in_line));
+    CHECK(rig.robot.x_m == Approx(k.x_end_m).margin(0.2));
+    CHECK(std::abs(rig.robot.y_m) < 0.2);
+    CHECK(nearest > 0.45);
+  }
 }
 
 TEST_CASE("behaviour: a curved line: follows the local direction of the last two", "[behavior][curved]") {

@@ -12,6 +12,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kLegRadiusM = 0.07;    // the laser sees legs: their centre is this much further
 constexpr double kTrackGateM = 0.45;    // a detection this close to a track is that person
 constexpr double kMovedM = 0.2;         // a track that shifts this far has moved
+constexpr double kBackoffM = 0.4;        // backing off from an unseen blocker: this far
+constexpr double kLookDownLineM = 1.2;   // nobody at the point of service: look this far down the line
 constexpr double kOccluderHalfWidthM = 0.35;  // a person hides what is behind them this far to each side
 constexpr double kOccluderGapM = 0.25;        // ... when nearer the camera by at least this
 
@@ -83,6 +85,10 @@ void Behavior::start(const Pose2& point_of_service, double now_s) {
   committed_ = false;
   counter_M_.reset();
   blocked_goal_.reset();
+  blocked_look_goal_.reset();
+  looked_down_line_ = false;
+  backoff_from_.reset();
+  backoff_goal_.reset();
   asked_s_.reset();
   front_still_since_s_.reset();
   front_last_M_.reset();
@@ -240,6 +246,15 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
   }
   Pose2 join;
   std::string why;
+  if (ordered.empty() && !cfg_.paper_mode && !looked_down_line_) {
+    // Beyond the paper: nobody at the point of service may be a moment between two customers,
+    // the next one not yet moved up and out of the camera's view from beside the point of
+    // service (seed 9111: the robot took the head of a line of five). Look down the line first.
+    looked_down_line_ = true;
+    begin_look(position(pos_) + kLookDownLineM * unit(pos_.theta_rad), now_s);
+    set_state(State::kSearching, "nobody at the point of service: looking down the line first", now_s);
+    return;
+  }
   if (ordered.empty()) {
     join = {pos_.x_m, pos_.y_m, wrap_angle(pos_.theta_rad + kPi)};
     view_.direction_rad = pos_.theta_rad;
@@ -334,9 +349,7 @@ double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m) const {
   return c;
 }
 
-bool Behavior::blocker_off_line(const Pose2& X_MR, Vec2* where_M) const {
-  // The nearest person tracked in the corridor ahead; off the line when none of the people the
-  // robot is joining stands there.
+const Track* Behavior::blocker_track(const Pose2& X_MR) const {
   const Track* nearest = nullptr;
   double best = 1.3;
   for (const Track& t : tracks_) {
@@ -346,6 +359,13 @@ bool Behavior::blocker_off_line(const Pose2& X_MR, Vec2* where_M) const {
     best = p.x_m;
     nearest = &t;
   }
+  return nearest;
+}
+
+bool Behavior::blocker_off_line(const Pose2& X_MR, Vec2* where_M) const {
+  // The nearest person tracked in the corridor ahead; off the line when none of the people the
+  // robot is joining stands there.
+  const Track* nearest = blocker_track(X_MR);
   if (!nearest) return false;  // nobody known: maybe someone in line the camera missed
   if (where_M) *where_M = position(nearest->person.pose);
   for (const Person& m : view_.members) {
@@ -743,6 +763,23 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     return c;
   }
 
+  // Beyond the paper: backing off from something that blocks the way and that the camera has not
+  // seen (nearer than it sees whole people, ~1 m), looking at it, so that it can be told apart:
+  // someone in line, or someone to go round.
+  if (backoff_from_) {
+    if (norm(position(X_MR) - *backoff_from_) >= kBackoffM || clearance_behind_m() < 0.25) {
+      backoff_from_.reset();
+      blocked_since_s_.reset();
+      detail_ = backoff_detail_;
+    } else {
+      c.drive = true;
+      c.v_mps = -0.1;
+      c.omega_radps = 0.0;
+      c.head_pan_rad = 0.0;
+      return c;
+    }
+  }
+
   // Driving: toward the current waypoint or goal, the head on what matters next.
   const bool detour = !waypoints_.empty();
   const Pose2 target = detour ? waypoints_.front() : goal_;
@@ -764,11 +801,24 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     c.head_pan_rad = wrap_angle(heading(position(X_MR), look_target_) - X_MR.theta_rad);
   }
   Command d = drive_to(X_MR, target, detour ? false : goal_final_heading_, c);
+  // Beyond the paper: blocked, the camera looks at what blocks the way (the head was on the spot
+  // or the look target, often far to the side): a person seen there who is not in line is gone
+  // round, not queued behind (seed 9105 of the trials).
+  if (d.drive && blocked_ && !cfg_.paper_mode) d.head_pan_rad = 0.0;
   if (d.drive) {
     if (blocked_) {
       if (!blocked_since_s_) blocked_since_s_ = now_s;
     } else {
       blocked_since_s_.reset();
+    }
+    if (!cfg_.paper_mode && blocked_since_s_ && now_s - *blocked_since_s_ > 1.0 && !blocker_track(X_MR) &&
+        (state_ == State::kApproaching || state_ == State::kSearching || state_ == State::kJoining) &&
+        !(backoff_goal_ && norm(*backoff_goal_ - position(target)) < 0.3)) {
+      backoff_goal_ = position(target);
+      backoff_from_ = position(X_MR);
+      backoff_detail_ = detail_;
+      detail_ = "the way is blocked by something not seen: backing off to look at it";
+      return d;
     }
     // Beyond the paper: someone who is not in line (a bystander) blocks the way in: go round them.
     Vec2 blocker_M;
@@ -779,16 +829,27 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     // spot (someone who took the spot meanwhile: the "new situation" that confused it).
     const bool paper_step_round = cfg_.paper_mode && state_ == State::kJoining &&
                                   !(blocked_goal_ && norm(*blocked_goal_ - position(goal_)) < 0.3);
-    if (blocked_since_s_ && now_s - *blocked_since_s_ > 2.0 && !detour &&
+    // A bystander is gone round on the way to a waypoint too (the one beside the spot: seed 9105).
+    if (blocked_since_s_ && now_s - *blocked_since_s_ > 2.0 &&
+        (!detour || (bystander_blocks && waypoints_.size() < 3)) &&
         (state_ == State::kApproaching || state_ == State::kSearching || bystander_blocks ||
          paper_step_round)) {
       if (paper_step_round) blocked_goal_ = position(goal_);
       // Someone stands in the way: step round them, on the side with more room.
       blocked_since_s_.reset();
+      if (detour && bystander_blocks && norm(blocker_M - position(waypoints_.front())) < 0.7) {
+        // They stand on the waypoint itself (beside the spot, from where the robot would enter
+        // across the line): drive on to what follows it instead.
+        waypoints_.erase(waypoints_.begin());
+        return d;
+      }
       const double look_m = norm(look_target_ - position(X_MR));
-      if (!cfg_.paper_mode && state_ == State::kSearching && look_m >= cfg_.camera_min_range_m + 0.2 &&
-          look_m <= cfg_.camera_max_range_m - 0.8) {
-        // Beyond the paper: near enough to look from here.
+      const bool looked_from_here = blocked_look_goal_ && norm(*blocked_look_goal_ - position(goal_)) < 0.3;
+      if (!cfg_.paper_mode && state_ == State::kSearching && !looked_from_here &&
+          look_m >= cfg_.camera_min_range_m + 0.2 && look_m <= cfg_.camera_max_range_m - 0.8) {
+        // Beyond the paper: near enough to look from here (once for a goal: if the look sends the
+        // robot the same way again, it steps round what blocks it).
+        blocked_look_goal_ = position(goal_);
         begin_look(look_target_, now_s);
         look_at_end_ = true;
         detail_ = "the way is blocked: looking from here";

@@ -180,6 +180,8 @@ class Behavior {
   double clearance_behind_m() const;
   // The nearest person tracked in the way ahead is not among the people being joined.
   bool blocker_off_line(const Pose2& X_MR, Vec2* where_M = nullptr) const;
+  // The nearest person tracked in the corridor ahead (within 1.3 m), or nullptr.
+  const Track* blocker_track(const Pose2& X_MR) const;
   std::optional<Vec2> front_person_R(const Pose2& X_MR) const;
   bool counter_ahead(const Pose2& X_MR, double* distance_m);
   bool on_counter(const Pose2& X_MR, const Vec2& p_R, double margin_m) const;
@@ -230,6 +232,11 @@ class Behavior {
   std::optional<std::string> pending_say_;
   std::optional<double> blocked_since_s_;
   std::optional<Vec2> blocked_goal_;  // the spot the robot was last blocked from while entering
+  std::optional<Vec2> blocked_look_goal_;  // the goal it last looked from where it was blocked
+  std::optional<Vec2> backoff_from_;       // backing off from an unseen blocker: where it started
+  std::optional<Vec2> backoff_goal_;       // the goal it last backed off for
+  std::string backoff_detail_;             // the detail before backing off, shown again after
+  bool looked_down_line_ = false;          // nobody at the point of service: looked down the line
   std::optional<std::pair<Vec2, Vec2>> counter_M_;  // a point of the counter's face and its normal
   mutable bool blocked_ = false;  // the last drive_to stopped for an obstacle
   // In line: stepping aside to look past the one in front.
