@@ -5,7 +5,6 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(lineup_bench_detection_accuracy detection_accuracy.cpp plot.cpp)
 target_include_directories(lineup_bench_detection_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/test/sim_render)
 target_link_libraries(lineup_bench_detection_accuracy PRIVATE lineup_bench_detection_common
-                                                              lineup::people_detector_params
                                                               CLI11::CLI11 opencv_core
                                                               opencv_imgproc opencv_imgcodecs)
 if(COMMAND lineup_set_warnings)

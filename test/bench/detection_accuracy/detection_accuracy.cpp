@@ -25,8 +25,6 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include <lineup/people_detection/detector_params.hpp>
-
 #include "bench_people.hpp"
 #include "lineup/sim/render/image_io.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
@@ -188,12 +186,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   pd::DetectorConfig config;
-  try {
-    config = pd::detector_config_from_file(params_file);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "--params: %s\n", e.what());
-    return 2;
-  }
+  if (!det::load_params(params_file, config)) return 2;
   if ((params_file.empty() || matcher_opt->count() > 0) && !det::apply_matcher_name(matcher, config.disparity)) {
     std::fprintf(stderr, "--matcher: unknown configuration '%s'\n", matcher.c_str());
     return 2;

@@ -8,6 +8,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common filters search segmentation peo
 add_library(lineup_bench_detection_common STATIC bench_people.cpp pcl_people.cpp)
 target_include_directories(lineup_bench_detection_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lineup_bench_detection_common PUBLIC lineup::people_detection
+                                                           lineup::people_detector_params
                                                            lineup::sim_render)
 target_include_directories(lineup_bench_detection_common SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(lineup_bench_detection_common PRIVATE ${PCL_DEFINITIONS})

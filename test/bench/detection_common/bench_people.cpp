@@ -1,6 +1,21 @@
 #include "bench_people.hpp"
 
+#include <cstdio>
+#include <exception>
+
+#include <lineup/people_detection/detector_params.hpp>
+
 namespace lineup::bench::detection {
+
+bool load_params(const std::string& path, pd::DetectorConfig& out) {
+  try {
+    out = pd::detector_config_from_file(path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "--params: %s\n", e.what());
+    return false;
+  }
+  return true;
+}
 
 bool apply_matcher_name(const std::string& name, pd::DisparityConfig& d) {
   std::string base = name;

@@ -168,4 +168,8 @@ inline FrameInput input_of(const lr::StereoFrame& f, double tilt_rad) {
 // configuration named on the benchmarks' command lines. Returns false for an unknown name.
 bool apply_matcher_name(const std::string& name, pd::DisparityConfig& d);
 
+// The detector parameters of a --params FILE (the people_detector component's keys; an empty
+// path gives the defaults). On a bad file: prints "--params: <why>" to stderr, returns false.
+bool load_params(const std::string& path, pd::DetectorConfig& out);
+
 }  // namespace lineup::bench::detection

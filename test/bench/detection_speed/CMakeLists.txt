@@ -5,7 +5,6 @@ find_package(OpenCV REQUIRED COMPONENTS core)
 add_executable(lineup_bench_detection_speed detection_speed.cpp)
 target_include_directories(lineup_bench_detection_speed PRIVATE ${PROJECT_SOURCE_DIR}/test/sim_render)
 target_link_libraries(lineup_bench_detection_speed PRIVATE lineup_bench_detection_common
-                                                           lineup::people_detector_params
                                                            CLI11::CLI11 opencv_core)
 if(COMMAND lineup_set_warnings)
   lineup_set_warnings(lineup_bench_detection_speed)

@@ -20,8 +20,6 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include <lineup/people_detection/detector_params.hpp>
-
 #include "bench_people.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
 #include "pcl_people.hpp"
@@ -77,12 +75,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   pd::DetectorConfig base_config;
-  try {
-    base_config = pd::detector_config_from_file(params_file);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "--params: %s\n", e.what());
-    return 2;
-  }
+  if (!det::load_params(params_file, base_config)) return 2;
   if (quick) {
     frames = 2;
     matchers = "sgbm,bm_half";
