@@ -870,9 +870,14 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
       if (!go_left && right < 1.0 && left > right) go_left = true;
       Vec2 w = go_left ? wl : wr;
       if (bystander_blocks) {
-        // Beside them, outside their personal space (side radius) with the robot's radius.
+        // Beside them, outside their personal space (side radius) with the robot's radius, on
+        // the side of the spot (else the way on from there crosses them: seed 9105, four bumps),
+        // and no waypoint left near them.
+        const Vec2 final_M = position(goal_);
+        const bool spot_left = cross(unit(X_MR.theta_rad), final_M - position(X_MR)) > 0.0;
         const double clear_m = ps_.radius_m(0.5 * kPi) + cfg_.robot_radius_m + 0.05;
-        w = blocker_M + clear_m * unit(X_MR.theta_rad + (go_left ? 0.5 : -0.5) * kPi);
+        w = blocker_M + clear_m * unit(X_MR.theta_rad + (spot_left ? 0.5 : -0.5) * kPi);
+        std::erase_if(waypoints_, [&](const Pose2& q) { return norm(position(q) - blocker_M) < clear_m; });
       }
       waypoints_.insert(waypoints_.begin(), Pose2{w.x_m, w.y_m, 0.0});
       return d;
