@@ -70,7 +70,10 @@ Behavior::Behavior(BehaviorConfig config, PersonalSpace ps)
 }
 
 void Behavior::set_state(State s, std::string detail, double now_s) {
-  if (s != state_) state_since_s_ = now_s;
+  if (s != state_) {
+    state_since_s_ = now_s;
+    backoff_from_.reset();  // a back-off belongs to the drive of the state that began it
+  }
   state_ = s;
   detail_ = std::move(detail);
 }
