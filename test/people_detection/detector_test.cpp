@@ -84,12 +84,16 @@ struct Fixture {
                           double tilt_rad = 0.0) {
     renderer.render(scene, people, Pose2{0.0, 0.0, 0.0}, lr::HeadState{0.0, tilt_rad}, seed,
                     frame);
+    return detect_frame(detector, tilt_rad);
+  }
+  // The last rendered frame through another detector.
+  pd::DetectionResult detect_frame(pd::PeopleDetector& d, double tilt_rad = 0.0) const {
     pd::MonoImageView l{frame.left.width, frame.left.height, frame.left.data};
     pd::MonoImageView r{frame.right.width, frame.right.height, frame.right.data};
     pd::StereoGeometry g{frame.intrinsics.fx_px, frame.intrinsics.cx_px, frame.intrinsics.cy_px,
                          frame.baseline_m};
     pd::CameraLevel level{frame.X_WCL.translation_m.z, tilt_rad};
-    return detector.detect(l, r, g, level);
+    return d.detect(l, r, g, level);
   }
 };
 
@@ -394,12 +398,7 @@ TEST_CASE("furniture of person height: the body-shape checks remove false person
       const auto res = fx.run({}, seed);
       check_finite(res);
       with_checks += static_cast<int>(res.people.size());
-      pd::MonoImageView l{fx.frame.left.width, fx.frame.left.height, fx.frame.left.data};
-      pd::MonoImageView r{fx.frame.right.width, fx.frame.right.height, fx.frame.right.data};
-      pd::StereoGeometry g{fx.frame.intrinsics.fx_px, fx.frame.intrinsics.cx_px,
-                           fx.frame.intrinsics.cy_px, fx.frame.baseline_m};
-      without_checks += static_cast<int>(
-          without.detect(l, r, g, pd::CameraLevel{fx.frame.X_WCL.translation_m.z, 0.0}).people.size());
+      without_checks += static_cast<int>(fx.detect_frame(without).people.size());
       seed += 3;
     }
   }
@@ -455,12 +454,7 @@ TEST_CASE("a slim person seen from the side at 1.4-1.6 m: the head joins a small
       check_finite(res);
       const Truth t = truth_of(p, fx.frame);
       found += match(res, t) != nullptr ? 1 : 0;
-      pd::MonoImageView l{fx.frame.left.width, fx.frame.left.height, fx.frame.left.data};
-      pd::MonoImageView r{fx.frame.right.width, fx.frame.right.height, fx.frame.right.data};
-      pd::StereoGeometry g{fx.frame.intrinsics.fx_px, fx.frame.intrinsics.cx_px, fx.frame.intrinsics.cy_px,
-                           fx.frame.baseline_m};
-      const pd::CameraLevel level{fx.frame.X_WCL.translation_m.z, 0.0};
-      found_before += match(old_detector.detect(l, r, g, level), t) != nullptr ? 1 : 0;
+      found_before += match(fx.detect_frame(old_detector), t) != nullptr ? 1 : 0;
       ++n;
       }
     }

@@ -14,6 +14,12 @@ constexpr double kTrackGateM = 0.45;    // a detection this close to a track is 
 constexpr double kMovedM = 0.2;         // a track that shifts this far has moved
 constexpr double kBackoffM = 0.4;        // backing off from an unseen blocker: this far
 constexpr double kLookDownLineM = 1.2;   // nobody at the point of service: look this far down the line
+
+// A goal remembered for something done once per goal (blocked, looked, backed off): the same
+// goal when within 0.3 m.
+bool same_spot(const std::optional<Vec2>& remembered, const Vec2& goal) {
+  return remembered && norm(*remembered - goal) < 0.3;
+}
 constexpr double kOccluderHalfWidthM = 0.35;  // a person hides what is behind them this far to each side
 constexpr double kOccluderGapM = 0.25;        // ... when nearer the camera by at least this
 
@@ -816,7 +822,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     }
     if (!cfg_.paper_mode && blocked_since_s_ && now_s - *blocked_since_s_ > 1.0 && !blocker_track(X_MR) &&
         (state_ == State::kApproaching || state_ == State::kSearching || state_ == State::kJoining) &&
-        !(backoff_goal_ && norm(*backoff_goal_ - position(target)) < 0.3)) {
+        !same_spot(backoff_goal_, position(target))) {
       backoff_goal_ = position(target);
       backoff_from_ = position(X_MR);
       backoff_detail_ = detail_;
@@ -831,7 +837,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     // the way in is an obstacle, and its navigation steps round it once and drives on to the
     // spot (someone who took the spot meanwhile: the "new situation" that confused it).
     const bool paper_step_round = cfg_.paper_mode && state_ == State::kJoining &&
-                                  !(blocked_goal_ && norm(*blocked_goal_ - position(goal_)) < 0.3);
+                                  !same_spot(blocked_goal_, position(goal_));
     // A bystander is gone round on the way to a waypoint too (the one beside the spot: seed 9105).
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 2.0 &&
         (!detour || (bystander_blocks && waypoints_.size() < 3)) &&
@@ -847,7 +853,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         return d;
       }
       const double look_m = norm(look_target_ - position(X_MR));
-      const bool looked_from_here = blocked_look_goal_ && norm(*blocked_look_goal_ - position(goal_)) < 0.3;
+      const bool looked_from_here = same_spot(blocked_look_goal_, position(goal_));
       if (!cfg_.paper_mode && state_ == State::kSearching && !looked_from_here &&
           look_m >= cfg_.camera_min_range_m + 0.2 && look_m <= cfg_.camera_max_range_m - 0.8) {
         // Beyond the paper: near enough to look from here (once for a goal: if the look sends the
@@ -887,7 +893,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     }
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 3.0 && state_ == State::kJoining) {
       blocked_since_s_.reset();
-      const bool again = blocked_goal_ && norm(*blocked_goal_ - position(goal_)) < 0.3;
+      const bool again = same_spot(blocked_goal_, position(goal_));
       blocked_goal_ = position(goal_);
       if (cfg_.paper_mode) {
         set_state(State::kInLine, "in line (blocked while entering)", now_s);
