@@ -479,6 +479,46 @@ TEST_CASE("a tall person at 1.5 m with the head just in view is kept", "[people_
   CHECK(d->height_m == Approx(1.88).margin(0.06));
 }
 
+// The stand_in_line component tilts the head up 8 degrees (head_tilt_deg): people at the counter
+// 1.2-1.5 m away keep their heads in view. Level, a 1.92 m person at 1.3 m is cut off by the top
+// of the image; tilted up, found at the right height. And a short person seen from the side at
+// 1.3-1.5 m then loses the legs below 0.8-0.7 m to the bottom of the image: the size thresholds
+// are scaled to the part of the height in view, so they are still found (measured 8 of 8; with
+// the thresholds unscaled, 0 of 8).
+TEST_CASE("a camera tilted up: near tall people in view, near short people still big enough",
+          "[people_detection]") {
+  Fixture fx;
+  const double up = -8.0 * kPi / 180.0;
+  Person tall = lr::test::person(1, 1.3, 0.1, kPi, 71);
+  tall.body.height_m = 1.92;
+  const auto level = fx.run({tall}, 71);
+  CHECK(match(level, truth_of(tall, fx.frame)) == nullptr);  // its top within top_margin_px
+  const auto tilted = fx.run({tall}, 71, up);
+  check_finite(tilted);
+  const pd::Detection* d = match(tilted, truth_of(tall, fx.frame, up));
+  REQUIRE(d != nullptr);
+  CHECK(d->height_m == Approx(1.92).margin(0.06));
+
+  int found = 0, n = 0;
+  for (const double theta : {kPi / 2, -kPi / 2}) {
+    for (const double y : {-0.15, 0.15}) {
+      for (const double x : {1.3, 1.5}) {
+        Person p = lr::test::person(1, x, y, theta, 80 + n);
+        p.body.height_m = 1.55;
+        p.body.shoulder_width_m = 0.39;
+        p.body.chest_depth_m = 0.21;
+        p.body.head_radius_m = 0.088;
+        const auto res = fx.run({p}, 80 + n, up);
+        check_finite(res);
+        found += match(res, truth_of(p, fx.frame, up)) != nullptr ? 1 : 0;
+        ++n;
+      }
+    }
+  }
+  std::printf("[detect] tilted up 8 deg: short side views at 1.3-1.5 m: %d of %d found\n", found, n);
+  CHECK(found * 4 >= n * 3);
+}
+
 TEST_CASE("front and back of a deep chest seen at an angle", "[people_detection]") {
   // A chest 0.32 m deep (the fixed ellipse assumes 0.24): the Hough centre sits 4 cm too near
   // the camera, so the head seems to stand back from it, as in a back view. Weighting the head's

@@ -164,6 +164,10 @@ int main(int argc, char** argv) {
                  "detector parameters, a YAML map with the people_detector component's keys "
                  "(--matcher, when given too, replaces its disparity settings)");
   app.add_flag("--no-pcl", no_pcl, "skip PCL's people module");
+  double tilt_deg = 0.0;
+  app.add_option("--tilt-deg", tilt_deg,
+                 "head tilt, degrees (> 0 looks down, < 0 up)")
+      ->check(CLI::Range(-30.0, 30.0));
   std::string dump_dir;
   app.add_option("--dump-misses", dump_dir,
                  "write the stereo pair of every missed person in view to this directory "
@@ -193,6 +197,7 @@ int main(int argc, char** argv) {
   }
   std::filesystem::create_directories(out_dir);
   cv::setNumThreads(1);
+  const double tilt_rad = tilt_deg / kDeg;
 
   lr::StereoCameraConfig cam;
   lr::StereoRenderer renderer{cam};
@@ -229,11 +234,11 @@ int main(int argc, char** argv) {
             const double to_camera = std::atan2(-p.pose.y_m, -p.pose.x_m);
             p.pose.theta_rad = to_camera + t.view_deg / kDeg + rng.uniform(-3.0, 3.0) / kDeg;
             const Person people[] = {p};
-            renderer.render(room, people, Pose2{0.0, 0.0, 0.0}, lr::HeadState{0.0, 0.0},
+            renderer.render(room, people, Pose2{0.0, 0.0, 0.0}, lr::HeadState{0.0, tilt_rad},
                             frame_seed++, frame);
-            t.truth = det::truth_of(p, frame, 0.0);
+            t.truth = det::truth_of(p, frame, tilt_rad);
             t.in_view = !touches_border(frame, p.id);
-            const det::FrameInput in = det::input_of(frame, 0.0);
+            const det::FrameInput in = det::input_of(frame, tilt_rad);
             double c0 = det::thread_cpu_ms();
             const pd::DisparityImage disp = detector.compute_disparity(in.left, in.right);
             t.cpu_disparity_ms = det::thread_cpu_ms() - c0;
@@ -310,15 +315,15 @@ int main(int argc, char** argv) {
     for (int i = 0; i < empty_frames; ++i) {
       Pose2 robot;
       const lr::StaticScene scene = empty_scene(rng, robot);
-      renderer.render(scene, {}, robot, lr::HeadState{0.0, 0.0}, frame_seed++, frame);
-      const det::FrameInput in = det::input_of(frame, 0.0);
+      renderer.render(scene, {}, robot, lr::HeadState{0.0, tilt_rad}, frame_seed++, frame);
+      const det::FrameInput in = det::input_of(frame, tilt_rad);
       const pd::DisparityImage disp = detector.compute_disparity(in.left, in.right);
       const pd::DetectionResult res = detector.detect(disp, in.geometry, in.level);
       int pcl_n = 0;
       if (!no_pcl) pcl_n = static_cast<int>(pcl.detect(disp, in.geometry, in.level).people.size());
       for (const pd::Detection& d : res.people) {
-        // The level frame is the left camera's (the head is level here): into the world.
-        const lr::Vec3 w = frame.X_WCL.apply({d.x_m, 0.0, d.z_m});
+        // From the level frame (the left camera's, turned by the tilt) into the world.
+        const lr::Vec3 w = frame.X_WCL.apply(det::level_of({d.x_m, 0.0, d.z_m}, -tilt_rad));
         const lineup::sim::Vec2 p{w.x, w.y};
         const lr::Box* best = nullptr;
         double best_m = 1e9;
@@ -449,10 +454,10 @@ int main(int argc, char** argv) {
   const double fb_pct = fb > 0 ? 100.0 * fb_right / fb : 0.0;
   const double fp100 = empty_frames > 0 ? 100.0 * empty_false / empty_frames : 0.0;
   std::printf("detection accuracy: %zu trials (%d shapes x %d trials x %zu distances x %zu offsets "
-              "x %d views), matcher %s; %d fully in view, %d clipped by the image border "
+              "x %d views), matcher %s, tilt %.1f deg; %d fully in view, %d clipped by the image border "
               "(%d of those detected); %d empty frames\n",
               all.size(), shapes, trials, distances.size(), offsets.size(), orientations,
-              matcher.c_str(), in_view, clipped, clipped_detected, empty_frames);
+              matcher.c_str(), tilt_deg, in_view, clipped, clipped_detected, empty_frames);
   const std::vector<Goal> goals = {
       {"median depth error up to 3 m", 100.0 * det::median(depth3), 3.0, true, "cm",
        static_cast<int>(depth3.size())},

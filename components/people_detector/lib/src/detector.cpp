@@ -467,6 +467,14 @@ struct PeopleDetector::Impl {
   std::vector<FilledCell> filled_cells;
   std::vector<int> parent, phase1, size, label, root_cluster;
   std::vector<int> block_label;            // clustering: the component a block sees, -2 several
+  std::vector<float> view_scale;           // clustering: size thresholds' factor, per root
+  struct ScaledCluster {                   // clustering, tilted up: a cluster below min_cluster_cells
+    int root;
+    double depth_sum;
+    int n;
+    int top_ih;
+  };
+  std::vector<ScaledCluster> scaled;
   std::vector<std::uint8_t> block_check;   // clustering: 1 = far links needed in this block
   std::vector<int> col_top;                // per cluster and column: the highest row, -1 none
   std::vector<float> top_depths;           // body levels: depths of a cluster's top row
@@ -777,6 +785,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     size.assign(n_cells, 0);
     label.assign(n_cells, -1);
     root_cluster.assign(n_cells, -1);
+    view_scale.assign(n_cells, 1.0f);
   }
   struct Offset {
     int delta;
@@ -860,6 +869,53 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   // Sizes, then cluster indices for the big ones.
   for_filled([&](int i, int, int) { size[static_cast<std::size_t>(i)] = 0; });
   for_filled([&](int i, int, int) { ++size[static_cast<std::size_t>(find_root(parent, i))]; });
+  // A camera tilted up does not see the lower body of a near person, which the level camera
+  // the size thresholds were set for does see. There the thresholds (min_body_cells,
+  // min_cluster_cells) are scaled per cluster by the part of its height (its top down to the
+  // lowest height in view at its mean depth) still in view, against the level camera's view;
+  // never by less than a quarter. Level or tilted down: 1.
+  for_filled([&](int i, int, int) {
+    if (parent[static_cast<std::size_t>(i)] == i) view_scale[static_cast<std::size_t>(i)] = 1.0f;
+  });
+  if (level.tilt_rad < 0.0) {
+    const int lowest = std::min(c.head_min_cells, std::max(1, c.min_cluster_cells / 4));
+    auto candidate = [&](std::size_t r) {
+      return parent[r] == static_cast<int>(r) && size[r] >= lowest && size[r] < c.min_cluster_cells;
+    };
+    scaled.clear();
+    for_filled([&](int i, int, int) {
+      const auto iu = static_cast<std::size_t>(i);
+      if (candidate(iu)) {
+        root_cluster[iu] = static_cast<int>(scaled.size());
+        scaled.push_back({i, 0.0, 0, -1});
+      }
+    });
+    if (!scaled.empty()) {
+      for_filled([&](int i, int, int ih) {
+        const auto r = static_cast<std::size_t>(find_root(parent, i));
+        if (!candidate(r)) return;
+        ScaledCluster& sc = scaled[static_cast<std::size_t>(root_cluster[r])];
+        sc.depth_sum += map[static_cast<std::size_t>(i)];
+        ++sc.n;
+        sc.top_ih = std::max(sc.top_ih, ih);
+      });
+      // Height of the lowest image row's ray at level depth z, for tilt (cos_t, sin_t).
+      const double yv = (H - 1 - cy) / f;
+      auto bottom_h = [&](double z, double cos_t, double sin_t) {
+        const double ay = yv * cos_t + sin_t, az = cos_t - yv * sin_t;
+        return az > 0.0 ? level.height_m - z * ay / az : c.min_height_m;
+      };
+      for (const ScaledCluster& sc : scaled) {
+        const double z = sc.depth_sum / std::max(1, sc.n);
+        const double top = h_of(sc.top_ih);
+        const double seen_level = top - std::max(c.min_height_m, bottom_h(z, 1.0, 0.0));
+        const double seen = top - std::max(c.min_height_m, bottom_h(z, ct, st));
+        if (!(seen_level > 0.0)) continue;
+        view_scale[static_cast<std::size_t>(sc.root)] =
+            static_cast<float>(std::clamp(seen / seen_level, 0.25, 1.0));
+      }
+    }
+  }
   // Heads resting on a body. Seen from the side, the shoulder and the arm are 10-20 cm nearer
   // the camera than the neck and the head, so the head and neck make a cluster of their own,
   // too small to be kept. A cluster of at least head_min_cells whose lowest row lies within
@@ -884,7 +940,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
         root_cluster[iu] = static_cast<int>(blobs.size());
         Blob b;
         b.root = i;
-        b.big = size[iu] >= c.min_body_cells;
+        b.big = size[iu] >= view_scale[iu] * c.min_body_cells;
         blobs.push_back(b);
       } else if (parent[iu] == i) {
         root_cluster[iu] = -1;
@@ -941,14 +997,15 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
         parent[static_cast<std::size_t>(hi)] = lo;
         size[static_cast<std::size_t>(lo)] = size[static_cast<std::size_t>(rb)] +
                                              size[static_cast<std::size_t>(rh)];
+        view_scale[static_cast<std::size_t>(lo)] = view_scale[static_cast<std::size_t>(rb)];
       }
     }
   }
   int n_clusters = 0;
   for_filled([&](int i, int, int) {
-    if (parent[static_cast<std::size_t>(i)] == i) {
-      root_cluster[static_cast<std::size_t>(i)] =
-          size[static_cast<std::size_t>(i)] >= c.min_cluster_cells ? n_clusters++ : -1;
+    const auto iu = static_cast<std::size_t>(i);
+    if (parent[iu] == i) {
+      root_cluster[iu] = size[iu] >= view_scale[iu] * c.min_cluster_cells ? n_clusters++ : -1;
     }
   });
   // Two people side by side, touching: one cluster with two heads. The cluster's top profile
