@@ -14,7 +14,7 @@
 // | base/bumpers      | in  | msg::BumpPanels      | sensor  | as the base               | stand still while pressed |
 // | head/state        | in  | msg::PanTiltState    | state   | 20 Hz                     | rad |
 // | line/cmd_vel      | out | msg::VelocityCommand | command | control_rate_hz (10 Hz) while active | m/s, rad/s, source STAND_IN_LINE |
-// | head/cmd          | out | msg::PanTiltCommand  | command | on change, 1 Hz refresh   | pan rad (robot frame), tilt 0 |
+// | head/cmd          | out | msg::PanTiltCommand  | command | on change, 1 Hz refresh   | pan rad (robot frame), tilt head_tilt_deg |
 // | speech/request    | out | msg::SpeechRequest   | event   | on demand                 | "Excuse me, are you in line?" |
 // | line/status       | out | msg::LineStatus      | state   | on change and 2 Hz        | LINE_STATE_*, people_ahead, detail |
 // | line/estimate     | out | msg::LineEstimate    | state   | 2 Hz while a task runs    | frame "map": members, end of line, direction |
@@ -26,7 +26,7 @@
 // (0.5), stall_s (12), answer_wait_s (8), front_reaction_s (3), peek_aside_m (0.5), peek_interval_s (60),
 // control_rate_hz (10), pose_timeout_s (5),
 // camera_rate_hz (100: as fast as the camera goes), joining_camera_rate_hz (2.5),
-// driving_camera_rate_hz (2), in_line_camera_rate_hz (2).
+// driving_camera_rate_hz (2), in_line_camera_rate_hz (2), head_tilt_deg (-8: up).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -133,6 +133,11 @@ class StandInLine final : public lineup::Component {
     joining_camera_rate_hz_ = p.get_in_range<double>(
         "joining_camera_rate_hz", 2.5, 0.0, 1000.0,
         "stereo pairs asked for while driving into the line (the spot is watched), Hz");
+    head_tilt_rad_ = p.get_in_range<double>(
+                         "head_tilt_deg", -8.0, -30.0, 30.0,
+                         "head tilt while the component drives the head, degrees (> 0 looks down): "
+                         "-8 keeps the head of a 2 m person in view from 1.2 m and the floor from 3.8 m") *
+                     line::kPi / 180.0;
     in_line_camera_rate_hz_ = p.get_in_range<double>(
         "in_line_camera_rate_hz", 2.0, 0.0, 1000.0,
         "stereo pairs asked for while waiting in line, Hz (the one in front is followed by laser and sonar)");
@@ -355,7 +360,7 @@ class StandInLine final : public lineup::Component {
     msg::PanTiltCommand m;
     lineup::stamp(m.header(), ctx_->now(), head_seq_++, "base");
     m.pan_rad(static_cast<float>(pan));
-    m.tilt_rad(0.0f);
+    m.tilt_rad(static_cast<float>(head_tilt_rad_));
     head_pub_.publish(m);
     last_pan_cmd_ = pan;
     last_pan_s_ = now;
@@ -446,6 +451,7 @@ class StandInLine final : public lineup::Component {
   lineup::Publisher<msg::CameraDemand> demand_pub_;
   double camera_rate_hz_ = 100.0;
   double in_line_camera_rate_hz_ = 2.0;
+  double head_tilt_rad_ = 0.0;
   double joining_camera_rate_hz_ = 2.5;
   double driving_camera_rate_hz_ = 2.0;
   double demanded_hz_ = -1.0;  // the rate last published
