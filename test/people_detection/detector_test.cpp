@@ -384,9 +384,13 @@ TEST_CASE("furniture of person height: the body-shape checks remove false person
   off.max_head_width_m = 10.0;
   off.max_neck_to_head_width = 100.0;
   off.max_neck_to_chest_width = 100.0;
+  off.flat_top_head_width_m = 0.0;
   pd::PeopleDetector without(off);
+  pd::DetectorConfig no_flat_top;
+  no_flat_top.flat_top_head_width_m = 0.0;
+  pd::PeopleDetector without_flat_top(no_flat_top);
   const auto map = lr::test::room_map(10.0, 8.0, -2.0, -4.0);
-  int with_checks = 0, without_checks = 0;
+  int with_checks = 0, without_checks = 0, without_flat_top_check = 0;
   std::uint32_t seed = 100;
   for (double x : {1.9, 2.6, 3.3}) {
     for (double theta : {0.0, 0.5, 1.1}) {
@@ -399,11 +403,13 @@ TEST_CASE("furniture of person height: the body-shape checks remove false person
       check_finite(res);
       with_checks += static_cast<int>(res.people.size());
       without_checks += static_cast<int>(fx.detect_frame(without).people.size());
+      without_flat_top_check += static_cast<int>(fx.detect_frame(without_flat_top).people.size());
       seed += 3;
     }
   }
-  std::printf("[detect] furniture: %d false persons with the body-shape checks, %d without\n",
-              with_checks, without_checks);
+  std::printf("[detect] furniture: %d false persons with the body-shape checks, %d without, %d without "
+              "the flat-top check\n",
+              with_checks, without_checks, without_flat_top_check);
   CHECK(without_checks >= 10);
   CHECK(with_checks * 10 <= without_checks);
 }
@@ -411,6 +417,41 @@ TEST_CASE("furniture of person height: the body-shape checks remove false person
 // Seen from the side, the shoulder and arm are 10-20 cm nearer the camera than the head, so the
 // head is a small cluster of its own: it is joined to the body below it (head_min_cells,
 // head_join_gap_m, head_join_depth_m) and the person's height is the head's top.
+// Pillars of person height (0.3 m square, 1.75 m: coat stands in the accuracy bench's rooms)
+// pass the neck checks: the matcher rounds their top corners, so the top rows look like a head
+// and the rows below like a neck. But that "head" is as wide as the pillar, and the "neck" nearly
+// as wide: the flat-top check (measured: 3 false persons in these 32 frames without it, 1 with
+// it; in the accuracy bench's 600 furnished rooms, 35 without and 24 with).
+TEST_CASE("pillars of person height: the flat-top check removes them", "[people_detection]") {
+  Fixture fx;
+  pd::DetectorConfig no_flat_top;
+  no_flat_top.flat_top_head_width_m = 0.0;
+  pd::PeopleDetector without(no_flat_top);
+  // A small room (6 m x 5 m, the robot 1 m from a wall): the pillars stand against walls 1-3 m
+  // behind them, as in the bench's rooms.
+  const auto map = lr::test::room_map(6.0, 5.0, -1.0, -2.5);
+  int with_check = 0, without_check = 0, flat_tops = 0;
+  std::uint32_t seed = 300;
+  for (double x : {1.8, 2.3, 2.8, 3.3}) {
+    for (double y : {-1.2, -0.4, 0.4, 1.2}) {
+      for (double theta : {0.3, 1.1}) {
+        fx.scene = lr::StaticScene(map, {lr::Box{Pose2{x, y, theta + 0.1 * y}, 0.3, 0.3, 1.75, seed}});
+        const auto res = fx.run({}, seed);
+        check_finite(res);
+        with_check += static_cast<int>(res.people.size());
+        for (const auto& r : res.rejected) flat_tops += r.reason == pd::Rejection::kFlatTop ? 1 : 0;
+        without_check += static_cast<int>(fx.detect_frame(without).people.size());
+        ++seed;
+      }
+    }
+  }
+  std::printf("[detect] pillars: %d false persons with the flat-top check (%d flat tops), %d without\n",
+              with_check, flat_tops, without_check);
+  CHECK(without_check >= 3);
+  CHECK(flat_tops >= 2);
+  CHECK(with_check < without_check);
+}
+
 TEST_CASE("side view: the head is joined to the body", "[people_detection]") {
   Fixture fx;
   for (const double theta : {kPi / 2, -kPi / 2}) {
@@ -582,6 +623,8 @@ TEST_CASE("turned-down clusters are reported with the check that failed", "[peop
       {"chest width", [](pd::DetectorConfig& c) { c.max_slice_width_m = 0.05; },
        pd::Rejection::kChestTooWide},
       {"chest score", [](pd::DetectorConfig& c) { c.min_chest_score = 1.5; }, pd::Rejection::kChestScore},
+      {"flat top", [](pd::DetectorConfig& c) { c.flat_top_head_width_m = 0.05; c.flat_top_neck_to_head = 0.1; },
+       pd::Rejection::kFlatTop},
   };
   for (const Case& k : cases) {
     pd::DetectorConfig c;
@@ -603,7 +646,9 @@ TEST_CASE("turned-down clusters are reported with the check that failed", "[peop
       CHECK(r.neck_width_m > 0.0);
       CHECK(r.neck_width_m < r.chest_width_m);
     }
-    if (k.reason == pd::Rejection::kHeadTooWide) CHECK(r.head_width_m > 0.05);
+    if (k.reason == pd::Rejection::kHeadTooWide || k.reason == pd::Rejection::kFlatTop) {
+      CHECK(r.head_width_m > 0.05);
+    }
   }
 
   // Furniture of person height: every cluster is accounted for.

@@ -337,6 +337,7 @@ const char* to_string(Rejection r) {
     case Rejection::kNeckWideForChest: return "neck_wide_for_chest";
     case Rejection::kHeadTooWide: return "head_too_wide";
     case Rejection::kNeckWideForHead: return "neck_wide_for_head";
+    case Rejection::kFlatTop: return "flat_top";
     case Rejection::kChestScore: return "chest_score";
     case Rejection::kCutOff: return "cut_off";
     case Rejection::kNotFinite: return "not_finite";
@@ -409,6 +410,10 @@ void DetectorConfig::validate() const {
           "head_width_below_nose_m", ">= 0 m");
   require(finite_positive(max_neck_to_head_width), "max_neck_to_head_width", "> 0");
   require(finite_positive(max_neck_to_chest_width), "max_neck_to_chest_width", "> 0");
+  require(std::isfinite(flat_top_head_width_m) && flat_top_head_width_m >= 0.0,
+          "flat_top_head_width_m", ">= 0 m");
+  require(std::isfinite(flat_top_neck_to_head) && flat_top_neck_to_head >= 0.0,
+          "flat_top_neck_to_head", ">= 0");
   require(finite_positive(chest_semi_minor_m) && std::isfinite(chest_semi_major_m) &&
               chest_semi_major_m >= chest_semi_minor_m && chest_semi_major_m <= 1.0,
           "chest_semi_major_m", ">= chest_semi_minor_m > 0 and <= 1 m");
@@ -1272,6 +1277,11 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       }
       if (std::isfinite(head_w) && neck_w > c.max_neck_to_head_width * head_w) {
         reject(Rejection::kNeckWideForHead);
+        continue;
+      }
+      if (std::isfinite(head_w) && c.flat_top_head_width_m > 0.0 && c.flat_top_neck_to_head > 0.0 &&
+          head_w >= c.flat_top_head_width_m && neck_w >= c.flat_top_neck_to_head * head_w) {
+        reject(Rejection::kFlatTop);
         continue;
       }
     }

@@ -128,6 +128,12 @@ DetectorConfig detector_config_from(Parameters& p) {
   c.max_neck_to_chest_width = p.get_in_range<double>(
       "max_neck_to_chest_width", c.max_neck_to_chest_width, 0.01, 100.0,
       "neck width at most this times the chest slice width");
+  c.flat_top_head_width_m = p.get_in_range<double>(
+      "flat_top_head_width_m", c.flat_top_head_width_m, 0.0, 5.0,
+      "a head this wide (m) on a neck of at least flat_top_neck_to_head of it is a block's top (0: off)");
+  c.flat_top_neck_to_head = p.get_in_range<double>(
+      "flat_top_neck_to_head", c.flat_top_neck_to_head, 0.0, 100.0,
+      "see flat_top_head_width_m (0: off)");
   c.chest_semi_major_m = p.get_in_range<double>("chest_semi_major_m", c.chest_semi_major_m, 0.01,
                                                 1.0, "chest ellipse semi-major axis, m");
   c.chest_semi_minor_m = p.get_in_range<double>("chest_semi_minor_m", c.chest_semi_minor_m, 0.01,

@@ -130,6 +130,12 @@ struct DetectorConfig {
   double max_head_width_m = 0.35;       // a wider head is not a head
   double max_neck_to_head_width = 1.0;  // neck width <= this x head width
   double max_neck_to_chest_width = 0.8;  // neck width <= this x chest slice width
+  // A flat top: a "head" at least flat_top_head_width_m wide with a neck at least
+  // flat_top_neck_to_head of its width is the top of a block (a pillar, a coat stand, a shelf),
+  // not a head above shoulders (people's heads measure up to ~0.24 m; hats a little more, but
+  // their necks are narrow). 0 for either: no such check.
+  double flat_top_head_width_m = 0.24;
+  double flat_top_neck_to_head = 0.8;
 
   // Hough transform.
   double chest_semi_major_m = 0.28;  // fixed ellipse: half the shoulder width plus the arms
@@ -269,6 +275,7 @@ enum class Rejection : std::uint8_t {
   kNeckWideForChest,   // neck wider than max_neck_to_chest_width x chest
   kHeadTooWide,        // head wider than max_head_width_m
   kNeckWideForHead,    // neck wider than max_neck_to_head_width x head
+  kFlatTop,            // a wide head on a neck nearly as wide (flat_top_*): a block's top
   kChestScore,         // no chest fit, or its score below min_chest_score
   kCutOff,             // its top touches the top of the image (top_margin_px)
   kNotFinite,          // a non-finite value in the detection (never published)
