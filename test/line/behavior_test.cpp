@@ -21,6 +21,10 @@ using lineup::line::testing::TruePerson;
 
 namespace {
 
+// Robot centre to a person's centre where the simulator's robot (radius 0.31 m) touches the
+// widest body (shoulders and arms, 0.33 m from the centre): nearer is a bump in the trials.
+constexpr double kContactM = 0.64;
+
 // Counter to the east of the origin; the line forms toward -x.
 const Pose2 kPos{0.0, 0.0, kPi};
 
@@ -272,7 +276,7 @@ TEST_CASE("behaviour: a bystander in the way into the line: goes round them (not
   CHECK(rig.b.line().members.size() == 2);
   CHECK(rig.robot.x_m == Approx(-1.65).margin(0.15));
   CHECK(std::abs(rig.robot.y_m) < 0.15);
-  CHECK(nearest > 0.45);
+  CHECK(nearest > kContactM);
   CHECK(detoured);
 }
 
@@ -300,6 +304,10 @@ TEST_CASE("behaviour: a bystander on the way from the observation point: goes ro
       {"on the waypoint, seen from 1 m on", 2, 0.8, {-1.78, -1.57, 1.68}, -1.65, 1.0},
       // Five in line: the bystander on the way down the line to the next observation point.
       {"on the way down a long line", 5, 0.9, {-1.3, -1.5, kPi / 2}, -4.45, 0.6},
+      // Seeds 9314 and 9323: the bystander right beside the observation point, 0.75 m down the
+      // line from it, facing the line, nearer than the camera sees people: the robot backs off
+      // to see them, then goes round them (it bumped them four times).
+      {"beside the observation point, seen from 1 m on", 5, 0.9, {-0.75, -1.45, kPi / 2}, -4.45, 1.0},
   };
   for (const Case& k : cases) {
     INFO(k.what);
@@ -327,7 +335,7 @@ TEST_CASE("behaviour: a bystander on the way from the observation point: goes ro
     CHECK(rig.b.line().members.size() == static_cast<std::size_t>(k.in_line));
     CHECK(rig.robot.x_m == Approx(k.x_end_m).margin(0.2));
     CHECK(std::abs(rig.robot.y_m) < 0.2);
-    CHECK(nearest > 0.45);
+    CHECK(nearest > kContactM);
   }
 }
 

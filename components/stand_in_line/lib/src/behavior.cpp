@@ -14,6 +14,10 @@ constexpr double kTrackGateM = 0.45;    // a detection this close to a track is 
 constexpr double kMovedM = 0.2;         // a track that shifts this far has moved
 constexpr double kBackoffM = 0.4;        // backing off from an unseen blocker: this far
 constexpr double kLookDownLineM = 1.2;   // nobody at the point of service: look this far down the line
+constexpr double kTrackedBodyRadiusM = 0.36;  // a tracked person, for the way ahead: the widest
+                                              // body (shoulders and arms, 0.33 m) and 3 cm of error
+constexpr double kTrackedStopM = 0.06;        // stop when the rim comes this near such a body
+constexpr double kTrackForgetS = 10.0;        // tracks not seen this long do not block the way
 
 // A goal remembered for something done once per goal (blocked, looked, backed off): the same
 // goal when within 0.3 m.
@@ -149,6 +153,7 @@ bool Behavior::in_view(const Vec2& p_M, const Pose2& X_MR, double pan_rad) const
 void Behavior::on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad,
                          std::span<const SeenPerson> people) {
   if (state_ == State::kIdle || state_ == State::kCancelled || state_ == State::kFailed) return;
+  last_people_s_ = std::max(last_people_s_, stamp_s);
   std::vector<bool> matched(tracks_.size(), false);
   for (const SeenPerson& s : people) {
     if (!std::isfinite(s.p_R.x_m) || !std::isfinite(s.p_R.y_m) || !std::isfinite(s.theta_R_rad)) continue;
@@ -358,6 +363,47 @@ double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m) const {
   return c;
 }
 
+double Behavior::tracked_clearance_ahead_m(const Pose2& X_MR, double within_m) const {
+  const double R = cfg_.robot_radius_m + kTrackedBodyRadiusM;
+  double c = kInf;
+  for (const Track& t : tracks_) {
+    if (t.hits < 2 || t.last_seen_s < last_people_s_ - kTrackForgetS) continue;
+    const Vec2 p_M = position(t.person.pose);
+    const bool member = std::any_of(view_.members.begin(), view_.members.end(),
+                                    [&](const Person& m) { return norm(position(m.pose) - p_M) < 0.4; });
+    if (member) continue;  // the line's people are followed by their own spacing rules
+    const Vec2 q = to_body(X_MR, p_M);
+    if (q.x_m <= 0.0 || q.x_m > within_m + R || std::abs(q.y_m) >= R) continue;  // behind: no matter
+    c = std::min(c, q.x_m - std::sqrt(R * R - q.y_m * q.y_m));
+  }
+  return c;
+}
+
+std::vector<Pose2> Behavior::round_person(const Vec2& from, const Vec2& to, const Vec2& person,
+                                          bool pass_left) const {
+  // Waypoints on a circle round them, at most 45 degrees apart: the straight legs between them
+  // stay outside the disc of kTrackedBodyRadiusM (a chord of 45 degrees dips to cos 22.5 = 0.92
+  // of the circle's radius), from the robot's bearing to the target's. Passing them on the
+  // robot's left is clockwise round them.
+  const double radius = (cfg_.robot_radius_m + kTrackedBodyRadiusM + 0.06) / std::cos(kPi / 8.0);
+  const double a0 = heading(person, from), a1 = heading(person, to);
+  double sweep = wrap_angle(a1 - a0);
+  if (pass_left && sweep > 0.0) sweep -= 2.0 * kPi;
+  if (!pass_left && sweep < 0.0) sweep += 2.0 * kPi;
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(sweep) / (kPi / 4.0) - 1e-9)));
+  std::vector<Pose2> out;
+  for (int k = 1; k < n; ++k) {
+    const Vec2 w = person + radius * unit(a0 + sweep * k / n);
+    out.push_back({w.x_m, w.y_m, 0.0});
+  }
+  if (out.empty()) {
+    // The target lies within 45 degrees round them: one waypoint beside them, half-way.
+    const Vec2 w = person + radius * unit(a0 + 0.5 * sweep);
+    out.push_back({w.x_m, w.y_m, 0.0});
+  }
+  return out;
+}
+
 const Track* Behavior::blocker_track(const Pose2& X_MR) const {
   const Track* nearest = nullptr;
   double best = 1.3;
@@ -487,7 +533,8 @@ Command Behavior::drive_to(const Pose2& X_MR, const Pose2& goal, bool final_head
       c.v_mps = 0.0;
     } else {
       c.v_mps = std::min({cfg_.max_speed_mps, 0.6 * dist + 0.02, std::sqrt(2.0 * cfg_.accel_mps2 * dist)});
-      if (clearance_ahead_m(X_MR, dist) < cfg_.stop_clearance_m) {
+      if (clearance_ahead_m(X_MR, dist) < cfg_.stop_clearance_m ||
+          (!cfg_.paper_mode && tracked_clearance_ahead_m(X_MR, dist) < kTrackedStopM)) {
         c.v_mps = 0.0;
         blocked_ = true;
       }
@@ -831,8 +878,8 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     }
     // Beyond the paper: someone who is not in line (a bystander) blocks the way in: go round them.
     Vec2 blocker_M;
-    const bool bystander_blocks =
-        !cfg_.paper_mode && state_ == State::kJoining && blocker_off_line(X_MR, &blocker_M);
+    const bool person_blocks = !cfg_.paper_mode && blocker_off_line(X_MR, &blocker_M);
+    const bool bystander_blocks = person_blocks && state_ == State::kJoining;
     // The paper's robot does not look out for people while it moves into place: whatever blocks
     // the way in is an obstacle, and its navigation steps round it once and drives on to the
     // spot (someone who took the spot meanwhile: the "new situation" that confused it).
@@ -840,7 +887,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
                                   !same_spot(blocked_goal_, position(goal_));
     // A bystander is gone round on the way to a waypoint too (the one beside the spot: seed 9105).
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 2.0 &&
-        (!detour || (bystander_blocks && waypoints_.size() < 3)) &&
+        (!detour || (person_blocks && waypoints_.size() < 6)) &&
         (state_ == State::kApproaching || state_ == State::kSearching || bystander_blocks ||
          paper_step_round)) {
       if (paper_step_round) blocked_goal_ = position(goal_);
@@ -877,17 +924,47 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
       bool go_left = off_l >= off_r;
       if (go_left && left < 1.0 && right > left) go_left = false;
       if (!go_left && right < 1.0 && left > right) go_left = true;
-      Vec2 w = go_left ? wl : wr;
-      if (bystander_blocks) {
-        // Beside them, outside their personal space (side radius) with the robot's radius, on
-        // the side of the spot (else the way on from there crosses them: seed 9105, four bumps),
-        // and no waypoint left near them.
-        const Vec2 final_M = position(goal_);
-        const bool spot_left = cross(unit(X_MR.theta_rad), final_M - position(X_MR)) > 0.0;
-        const double clear_m = ps_.radius_m(0.5 * kPi) + cfg_.robot_radius_m + 0.05;
-        w = blocker_M + clear_m * unit(X_MR.theta_rad + (spot_left ? 0.5 : -0.5) * kPi);
-        std::erase_if(waypoints_, [&](const Pose2& q) { return norm(position(q) - blocker_M) < clear_m; });
+      if (person_blocks) {
+        // Beyond the paper: round the person who blocks the way (a bystander, someone not in
+        // the line), outside their body and arms, on the side of the spot when joining (else the
+        // way on from there crosses them: seed 9105, four bumps), else away from the line; no
+        // waypoint left near them (seeds 9314, 9323: a bystander beside the observation point,
+        // bumped four times on the way down the line).
+        const bool prefer_left = state_ == State::kJoining
+                                     ? cross(unit(X_MR.theta_rad), position(goal_) - position(X_MR)) > 0.0
+                                     : off_l >= off_r;
+        const double keep_off_m = cfg_.robot_radius_m + kTrackedBodyRadiusM + 0.1;
+        if (state_ != State::kJoining && norm(position(goal_) - blocker_M) < keep_off_m) {
+          // A place to look from, not a spot in the line: moved out of their way.
+          const Vec2 g = blocker_M + keep_off_m * unit(heading(blocker_M, position(goal_)));
+          goal_.x_m = g.x_m;
+          goal_.y_m = g.y_m;
+        }
+        const Vec2 to = detour ? position(waypoints_.front()) : position(goal_);
+        // The side whose way round keeps clear of everyone else (the line may stand on one side
+        // of them), else the preferred one.
+        auto room_m = [&](const std::vector<Pose2>& ws) {
+          double m = kInf;
+          for (const Pose2& w : ws) {
+            for (const Track& t : tracks_) {
+              const Vec2 p = position(t.person.pose);
+              if (t.hits >= 2 && norm(p - blocker_M) > 0.3) m = std::min(m, norm(position(w) - p));
+            }
+          }
+          return m;
+        };
+        const std::vector<Pose2> left_way = round_person(position(X_MR), to, blocker_M, true);
+        const std::vector<Pose2> right_way = round_person(position(X_MR), to, blocker_M, false);
+        const double room_left = room_m(left_way), room_right = room_m(right_way);
+        constexpr double kRoomM = 0.9;  // a way round this clear of everyone else is good enough
+        bool pass_left = prefer_left;
+        if ((prefer_left ? room_left : room_right) < kRoomM) pass_left = room_left > room_right;
+        const std::vector<Pose2>& round = pass_left ? left_way : right_way;
+        std::erase_if(waypoints_, [&](const Pose2& q) { return norm(position(q) - blocker_M) < keep_off_m; });
+        waypoints_.insert(waypoints_.begin(), round.begin(), round.end());
+        return d;
       }
+      const Vec2 w = go_left ? wl : wr;
       waypoints_.insert(waypoints_.begin(), Pose2{w.x_m, w.y_m, 0.0});
       return d;
     }

@@ -177,6 +177,14 @@ class Behavior {
   bool spot_taken(const Pose2& spot) const;
   Command drive_to(const Pose2& X_MR, const Pose2& goal, bool final_heading, Command c) const;
   double clearance_ahead_m(const Pose2& X_MR, double within_m) const;
+  // Beyond the paper: the free way ahead (within within_m) before the robot's rim reaches a
+  // tracked person who is not one of the line's members, taken as a disc of
+  // kTrackedBodyRadiusM around their detected centre (range sensors see legs; shoulders and
+  // arms reach ~0.33 m from the centre).
+  double tracked_clearance_ahead_m(const Pose2& X_MR, double within_m) const;
+  // Waypoints from `from` round a person at `person` to `to`, outside their body with the
+  // robot's radius, passing them on the robot's left or right.
+  std::vector<Pose2> round_person(const Vec2& from, const Vec2& to, const Vec2& person, bool pass_left) const;
   double clearance_behind_m() const;
   // The nearest person tracked in the way ahead is not among the people being joined.
   bool blocker_off_line(const Pose2& X_MR, Vec2* where_M = nullptr) const;
@@ -224,6 +232,7 @@ class Behavior {
   int people_ahead_ = 0;
   int replans_ = 0;
   double last_pan_ = 0.0;
+  double last_people_s_ = -1e9;  // stamp of the latest people message
   bool have_pose_ = false;
   // In line: the one in front and the question.
   std::optional<double> asked_s_;
