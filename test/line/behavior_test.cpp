@@ -462,6 +462,30 @@ TEST_CASE("behaviour in line: the counter's smooth laser profile ends the line (
   CHECK(norm(position(rig.robot) - position(kPos)) > 1.0);
 }
 
+// Seed 9323: after going round a bystander, the robot came up to the head of the line from the
+// side and first saw the counter's face 0.9 m ahead, where the laser's 30-degree fan covers only
+// 0.33 m of it: it took the face for someone in front and stood there for good.
+TEST_CASE("behaviour in line: a counter first seen up close still ends the line", "[behavior][counter]") {
+  Rig rig = beside_line(mode(false), 1);
+  rig.ranges = [](const Rig& r) {
+    if (!r.people.empty()) return legs_in_front(r.robot, r.people);
+    RangePoints p;
+    p.laser_valid = p.sonar_valid = true;
+    if (r.robot.x_m < -0.38) return p;  // the face out of the stripe's reach until 0.88 m
+    const Vec2 mount = to_world(r.robot, {0.28, 0.0});
+    for (int i = 0; i < 64; ++i) {
+      const double a = r.robot.theta_rad - 0.2618 + 0.5236 * i / 63.0;
+      const double t = (0.5 - mount.x_m) / std::cos(a);
+      if (t > 0 && t < 4.0) p.laser_R.push_back(to_body(r.robot, mount + t * unit(a)));
+    }
+    return p;
+  };
+  REQUIRE(rig.run_until_state(State::kInLine, 120.0));
+  rig.people.clear();  // served, gone
+  CHECK(rig.run_until_state(State::kAtHead, 60.0));
+  CHECK(norm(position(rig.robot) - position(kPos)) < 0.2);
+}
+
 TEST_CASE("behaviour in line: legs are not the counter", "[behavior][counter]") {
   Rig rig(mode(false), {-0.85, 0.0, 0.0});
   rig.people = straight_line(1, 0.8);

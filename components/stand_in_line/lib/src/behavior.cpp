@@ -507,7 +507,11 @@ bool Behavior::counter_ahead(const Pose2& X_MR, double* distance_m) {
     ss += across * across;
   }
   const double rms = std::sqrt(ss / static_cast<double>(pts.size()));
-  if (rms > cfg_.counter_max_residual_m || hi - lo < cfg_.counter_min_span_m) return false;
+  // Up close the stripe's fan covers less of the face (30 degrees: 0.33 m at 0.6 m from the
+  // laser; seed 9323 stood 0.9 m from the counter taking it for someone in front): the span
+  // needed shrinks with the distance, never below 0.25 m (wider than a leg; two legs leave a gap).
+  const double min_span_m = std::min(cfg_.counter_min_span_m, std::max(0.25, 0.35 * norm(m)));
+  if (rms > cfg_.counter_max_residual_m || hi - lo < min_span_m) return false;
   // No breaks along it (legs leave gaps).
   std::vector<double> along;
   for (const Vec2& p : pts) along.push_back(dot(p - m, u));
