@@ -131,6 +131,21 @@ RangePoints legs_in_front(const Pose2& robot, const std::vector<TruePerson>& peo
   return r;
 }
 
+// The laser stripe on a flat counter face at x = 0.5 (the point of service is 0.5 m from it),
+// seen only from within `reach_m` of the robot's centre.
+RangePoints counter_face(const Pose2& robot, double reach_m = 4.0) {
+  RangePoints p;
+  p.laser_valid = p.sonar_valid = true;
+  if (0.5 - robot.x_m > reach_m) return p;
+  const Vec2 mount = to_world(robot, {0.28, 0.0});
+  for (int i = 0; i < 64; ++i) {
+    const double a = robot.theta_rad - 0.2618 + 0.5236 * i / 63.0;
+    const double t = (0.5 - mount.x_m) / std::cos(a);
+    if (t > 0 && t < 4.0) p.laser_R.push_back(to_body(robot, mount + t * unit(a)));
+  }
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("behaviour: approaches the observation point 1.5 m beside the point of service, on its side",
@@ -438,17 +453,7 @@ TEST_CASE("behaviour in line: moves up when the gap opens, backs off when crowde
 TEST_CASE("behaviour in line: the counter's smooth laser profile ends the line (AT_HEAD)", "[behavior][counter]") {
   Rig rig = beside_line(mode(false), 1);
   rig.ranges = [](const Rig& r) {
-    if (!r.people.empty()) return legs_in_front(r.robot, r.people);
-    // A flat counter face at x = 0.5 (the point of service is 0.5 m from it).
-    RangePoints p;
-    p.laser_valid = p.sonar_valid = true;
-    const Vec2 mount = to_world(r.robot, {0.28, 0.0});
-    for (int i = 0; i < 64; ++i) {
-      const double a = r.robot.theta_rad - 0.2618 + 0.5236 * i / 63.0;
-      const double t = (0.5 - mount.x_m) / std::cos(a);
-      if (t > 0 && t < 4.0) p.laser_R.push_back(to_body(r.robot, mount + t * unit(a)));
-    }
-    return p;
+    return r.people.empty() ? counter_face(r.robot) : legs_in_front(r.robot, r.people);
   };
   REQUIRE(rig.run_until_state(State::kInLine, 120.0));
   CHECK(rig.b.state() == State::kInLine);
@@ -469,16 +474,7 @@ TEST_CASE("behaviour in line: a counter first seen up close still ends the line"
   Rig rig = beside_line(mode(false), 1);
   rig.ranges = [](const Rig& r) {
     if (!r.people.empty()) return legs_in_front(r.robot, r.people);
-    RangePoints p;
-    p.laser_valid = p.sonar_valid = true;
-    if (r.robot.x_m < -0.38) return p;  // the face out of the stripe's reach until 0.88 m
-    const Vec2 mount = to_world(r.robot, {0.28, 0.0});
-    for (int i = 0; i < 64; ++i) {
-      const double a = r.robot.theta_rad - 0.2618 + 0.5236 * i / 63.0;
-      const double t = (0.5 - mount.x_m) / std::cos(a);
-      if (t > 0 && t < 4.0) p.laser_R.push_back(to_body(r.robot, mount + t * unit(a)));
-    }
-    return p;
+    return counter_face(r.robot, 0.88);  // the face out of the stripe's reach until 0.88 m
   };
   REQUIRE(rig.run_until_state(State::kInLine, 120.0));
   rig.people.clear();  // served, gone
