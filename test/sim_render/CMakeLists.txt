@@ -6,7 +6,8 @@ add_executable(lineup_sim_render_tests
   scene_test.cpp
   stereo_renderer_test.cpp
   stereo_matching_test.cpp
-  cup_holder_test.cpp)
+  cup_holder_test.cpp
+  render_golden_test.cpp)
 target_link_libraries(lineup_sim_render_tests PRIVATE lineup_catch_main lineup::sim_render
                                                       opencv_core opencv_calib3d)
 if(COMMAND lineup_set_warnings)
