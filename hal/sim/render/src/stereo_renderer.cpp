@@ -402,6 +402,10 @@ struct Frame {
   std::array<const WallTable*, 2> walls{};
   const SceneTextures* textures = nullptr;
   struct BackgroundCache* background = nullptr;  // null: no cache
+  bool has_map = false;
+  std::array<Vec3, 2> step;       // each camera's x axis over the focal length
+  const double* xcol = nullptr;     // xc of column u, subsample column sx: xcol[sx * width + u]
+  const double* xcentre = nullptr;  // xc of the centre of column u
 };
 
 // What each pixel was given the last time it was traced, for one pair of camera poses: the grey
@@ -425,29 +429,69 @@ struct BackgroundCache {
 struct RowScratch {
   std::vector<const PersonGeom*> people;
   std::vector<const BoxGeom*> boxes;
+  std::vector<float> grey;  // grey levels of the row before noise
+  std::vector<int> cuts;    // columns where the candidates change
 };
 
-void trace(const Frame& f, const WallTable& table, const RowScratch& row, const Vec3& o,
-           const Vec3& d, Hit& h) {
+// Lambertian shade of the axis-aligned normals of floor, ceiling and walls, computed once: the
+// same function of the same vectors, so the same floats as computing them per pixel.
+const float kShadeUp = shade({0.0, 0.0, 1.0});
+const float kShadeDown = shade({0.0, 0.0, -1.0});
+const float kShadeWall[2][2] = {{shade({0.0, -1.0, 0.0}), shade({0.0, 1.0, 0.0})},   // y faces
+                                {shade({-1.0, 0.0, 0.0}), shade({1.0, 0.0, 0.0})}};  // x faces
+
+// What a ray meets by its vertical direction alone: the floor or ceiling (as the start of its
+// hit), and the part of it inside the wall slab z in [0, wall_height] (t0 to min(t, b)). With no
+// roll every ray of an image row has the same d.z (see RowRays), so this is computed once per
+// row instead of once per pixel.
+struct VerticalPart {
+  Hit start;           // floor or ceiling, else nothing at max depth
+  double t0 = 0.0;     // the ray enters the wall slab
+  double b = 0.0;      // ... and leaves it at b (when !flat)
+  bool flat = false;   // horizontal ray: inside the slab all along, or never (blocked)
+  bool blocked = false;
+};
+
+VerticalPart vertical_part(const Frame& f, const Vec3& o, double dz) {
   const SceneStyle& st = f.scene->style();
-  h = Hit{};
+  VerticalPart vp;
+  Hit& h = vp.start;
   h.t = f.max_depth_m;  // t is the depth along the optical axis
-  if (d.z < 0.0) {
-    const double t = -o.z / d.z;
+  if (dz < 0.0) {
+    const double t = -o.z / dz;
     if (t > kMinT && t < h.t) {
       h.t = t;
       h.n = {0.0, 0.0, 1.0};
       h.kind = SurfaceKind::kFloor;
     }
-  } else if (d.z > 0.0 && st.ceiling) {
-    const double t = (st.ceiling_height_m - o.z) / d.z;
+  } else if (dz > 0.0 && st.ceiling) {
+    const double t = (st.ceiling_height_m - o.z) / dz;
     if (t > kMinT && t < h.t) {
       h.t = t;
       h.n = {0.0, 0.0, -1.0};
       h.kind = SurfaceKind::kCeiling;
     }
   }
-  for (const PersonGeom* g : row.people) {
+  const double wh = st.wall_height_m;
+  if (std::abs(dz) < 1e-15) {
+    vp.flat = true;
+    vp.blocked = o.z < 0.0 || o.z > wh;
+  } else {
+    double a = -o.z / dz;
+    double b = (wh - o.z) / dz;
+    if (a > b) std::swap(a, b);
+    vp.t0 = std::max(0.0, a);
+    vp.b = b;
+  }
+  return vp;
+}
+
+// The nearest hit along o + t d, given the ray's vertical part and the candidate people and boxes
+// of the pixel.
+inline void trace(const Frame& f, const WallTable& table, const RowScratch& cand, const Vec3& o,
+                  const Vec3& d, const VerticalPart& vp, Hit& h) {
+  h = vp.start;
+  for (const PersonGeom* g : cand.people) {
     double ta = 0.0, tb = 0.0;
     if (!vertical_circle_span(g->cx, g->cy, g->bound_r, o, d, ta, tb)) continue;
     if (tb < kMinT || ta >= h.t) continue;
@@ -480,7 +524,7 @@ void trace(const Frame& f, const WallTable& table, const RowScratch& row, const 
       h.index = static_cast<int>(g - f.people->data());
     }
   }
-  for (const BoxGeom* b : row.boxes) {
+  for (const BoxGeom* b : cand.boxes) {
     // Slab test in the box frame.
     const double qx = o.x - b->cx;
     const double qy = o.y - b->cy;
@@ -521,21 +565,10 @@ void trace(const Frame& f, const WallTable& table, const RowScratch& row, const 
     h.kind = SurfaceKind::kBox;
     h.index = b->index;
   }
-  if (f.scene->has_map()) {
-    // The wall slab z in [0, wall_height]: march the part of the ray inside it, up to the nearest
-    // hit so far.
-    double t0 = 0.0;
-    double t1 = h.t;
-    const double wh = st.wall_height_m;
-    if (std::abs(d.z) < 1e-15) {
-      if (o.z < 0.0 || o.z > wh) t1 = -1.0;
-    } else {
-      double a = -o.z / d.z;
-      double b = (wh - o.z) / d.z;
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, b);
-    }
+  if (f.has_map) {
+    // The wall slab: march the part of the ray inside it, up to the nearest hit so far.
+    const double t0 = vp.t0;
+    const double t1 = vp.flat ? (vp.blocked ? -1.0 : h.t) : std::min(h.t, vp.b);
     if (t0 < t1) {
       WallHit w;
       bool known = false;
@@ -577,49 +610,51 @@ void trace(const Frame& f, const WallTable& table, const RowScratch& row, const 
   }
 }
 
-// Grey level (before noise) of a hit seen along d from the camera.
-float radiance(const Frame& f, const Hit& h, const CameraPose& cam, const Vec3& d,
-               double inv_focal) {
+// Grey level (before noise) of a hit seen along d from the camera; `step` is the camera's x axis
+// over the focal length (how far a ray moves for one pixel to the right).
+inline float radiance(const Frame& f, const Hit& h, const CameraPose& cam, const Vec3& d,
+                      const Vec3& step, double inv_focal) {
   if (h.kind == SurfaceKind::kNone) return kExposure * kBackgroundAlbedo * 0.8f;
   const Vec3 p = cam.o + h.t * d;
   // Footprint of the pixel on the surface along the image rows (the direction in which the two
   // cameras' samples differ): how far the hit moves for a one-pixel step to the right. Never less
   // than the footprint across the ray.
-  const Vec3 step{cam.R[0] * inv_focal, cam.R[3] * inv_focal, cam.R[6] * inv_focal};
   const double nd = dot(h.n, d);
   const double ns = dot(h.n, step);
   const Vec3 dp = h.t * (step - (std::abs(nd) > 1e-12 ? ns / nd : 0.0) * d);
   const double across = h.t * std::sqrt(dot(d, d)) * inv_focal;
   const float fp = static_cast<float>(std::min(std::max(norm(dp), across), 20.0 * across));
   const SceneTextures& tex = *f.textures;
-  float a = 0.5f;
   switch (h.kind) {
     case SurfaceKind::kFloor:
-      a = tex.floor.sample(p.x, p.y, fp);
-      break;
+      return kExposure * tex.floor.sample(p.x, p.y, fp) * kShadeUp;
     case SurfaceKind::kCeiling:
-      a = tex.ceiling.sample(p.x, p.y, fp);
-      break;
-    case SurfaceKind::kWall:
+      return kExposure * tex.ceiling.sample(p.x, p.y, fp) * kShadeDown;
+    case SurfaceKind::kWall: {
       // Faces across x run along y and vice versa; the two families are offset so that they differ.
-      a = h.x_face ? tex.wall.sample(p.y, p.z, fp) : tex.wall.sample(p.x + 1.37, p.z + 0.0, fp);
-      break;
+      const float a = h.x_face ? tex.wall.sample(p.y, p.z, fp)
+                               : tex.wall.sample(p.x + 1.37, p.z + 0.0, fp);
+      const double nc = h.x_face ? h.n.x : h.n.y;
+      return kExposure * a * kShadeWall[h.x_face ? 1 : 0][nc > 0.0 ? 1 : 0];
+    }
     case SurfaceKind::kBox: {
+      float a = 0.5f;
       for (const BoxGeom& b : *f.boxes) {
         if (b.index == h.index) {
           a = box_albedo(b, p, h.n, fp);
           break;
         }
       }
-      break;
+      return kExposure * a * shade(h.n);
     }
     case SurfaceKind::kPerson:
-      a = person_albedo((*f.people)[static_cast<std::size_t>(h.index)], h.part, p, fp);
-      break;
+      return kExposure *
+             person_albedo((*f.people)[static_cast<std::size_t>(h.index)], h.part, p, fp) *
+             shade(h.n);
     case SurfaceKind::kNone:
       break;
   }
-  return kExposure * a * shade(h.n);
+  return kExposure * 0.5f * shade(h.n);
 }
 
 Label label_of(const Frame& f, const Hit& h) {
@@ -633,10 +668,48 @@ Label label_of(const Frame& f, const Hit& h) {
   }
 }
 
-// `row` collects the candidates of the row, `pix` those of one pixel (both reused, no allocation).
-// Returns how many pixels were traced (the others came from the cache).
+// The rays of one image row: d = R (xc, yc, 1), evaluated as (R0 xc + R1 yc) + R2 per component
+// exactly as per pixel, with R1 yc (and so on) computed once. With no roll R6 is exactly 0, so
+// R6 xc is +-0 and d.z = (+-0 + R7 yc) + R8 is the same number for every pixel of the row unless it
+// is zero (then it may be +0 or -0): `uniform_dz` tells, and the vertical part is shared.
+struct RowRays {
+  double ry[3] = {0.0, 0.0, 0.0};  // R1 yc, R4 yc, R7 yc
+  bool uniform_dz = false;
+  VerticalPart vp;
+  Vec3 dir(const std::array<double, 9>& R, double xc) const {
+    return {R[0] * xc + ry[0] + R[2], R[3] * xc + ry[1] + R[5], R[6] * xc + ry[2] + R[8]};
+  }
+};
+
+RowRays row_rays(const Frame& f, const CameraPose& cp, double yc, double any_xc) {
+  RowRays r;
+  const auto& R = cp.R;
+  r.ry[0] = R[1] * yc;
+  r.ry[1] = R[4] * yc;
+  r.ry[2] = R[7] * yc;
+  const double dz = r.dir(R, any_xc).z;
+  r.uniform_dz = R[6] == 0.0 && dz != 0.0;
+  if (r.uniform_dz) r.vp = vertical_part(f, cp.o, dz);
+  return r;
+}
+
+// One ray of the camera through (xc, the row's yc): its hit in h; returns its direction.
+inline Vec3 trace_ray(const Frame& f, const WallTable& table, const RowScratch& cand,
+                      const CameraPose& cp, const RowRays& rr, double xc, Hit& h) {
+  const Vec3 d = rr.dir(cp.R, xc);
+  if (rr.uniform_dz) {
+    trace(f, table, cand, cp.o, d, rr.vp, h);
+  } else {
+    trace(f, table, cand, cp.o, d, vertical_part(f, cp.o, d.z), h);
+  }
+  return d;
+}
+
+// `row` collects the candidates of the row, `pix` those of a run of pixels (both reused, no
+// allocation). Returns how many pixels were traced (the others came from the cache).
 int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix) {
   const CameraIntrinsics& k = f.k;
+  const int width = k.width_px;
   row.people.clear();
   for (const PersonGeom& g : *f.people) {
     const ScreenBounds& s = g.screen[cam];
@@ -647,93 +720,122 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
     const ScreenBounds& s = b.screen[cam];
     if (s.visible && v >= s.v0 && v <= s.v1) row.boxes.push_back(&b);
   }
+  // The columns where the candidates of a pixel change: every run of pixels between two of them
+  // has the same candidates, in the same order as per pixel.
+  std::vector<int>& cuts = row.cuts;
+  cuts.clear();
+  cuts.push_back(0);
+  cuts.push_back(width);
+  for (const PersonGeom* g : row.people) {
+    cuts.push_back(g->screen[cam].u0);
+    cuts.push_back(g->screen[cam].u1 + 1);
+  }
+  for (const BoxGeom* b : row.boxes) {
+    cuts.push_back(b->screen[cam].u0);
+    cuts.push_back(b->screen[cam].u1 + 1);
+  }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+
   const CameraPose& cp = f.cam[cam];
   const WallTable& table = *f.walls[cam];
-  const auto& R = cp.R;
+  const Vec3& step = f.step[cam];
   const double inv_f = 1.0 / k.fx_px;
   const int ss = f.ss;
   const double inv_ss = 1.0 / ss;
+  const double* xcol = f.xcol;  // xc of column u, subsample sx at xcol[sx * width + u]
   Image8& img = cam == 0 ? f.out->left : f.out->right;
-  std::uint8_t* grey_row = img.data.data() + static_cast<std::size_t>(v) * k.width_px;
+  std::uint8_t* grey_row = img.data.data() + static_cast<std::size_t>(v) * width;
   float* depth_row =
-      cam == 0 ? f.out->depth.data.data() + static_cast<std::size_t>(v) * k.width_px : nullptr;
+      cam == 0 ? f.out->depth.data.data() + static_cast<std::size_t>(v) * width : nullptr;
   Label* label_row =
-      cam == 0 ? f.out->labels.data.data() + static_cast<std::size_t>(v) * k.width_px : nullptr;
+      cam == 0 ? f.out->labels.data.data() + static_cast<std::size_t>(v) * width : nullptr;
   const std::uint64_t stream = f.stream[cam];
   BackgroundCache* bg = f.background;
-  const std::size_t row0 = static_cast<std::size_t>(v) * k.width_px;
+  const std::size_t row0 = static_cast<std::size_t>(v) * width;
+  std::array<RowRays, 4> sub_rows;  // one per subsample row
+  for (int sy = 0; sy < ss; ++sy) {
+    const double yc = (v + (sy + 0.5) * inv_ss - 0.5 - k.cy_px) * inv_f;
+    sub_rows[static_cast<std::size_t>(sy)] = row_rays(f, cp, yc, xcol[0]);
+  }
+  RowRays centre_row;  // depth and label with supersampling: the pixel centre
+  if (ss > 1 && cam == 0) centre_row = row_rays(f, cp, (v - k.cy_px) * inv_f, f.xcentre[0]);
   Hit h;
   int traced = 0;
-  for (int u = 0; u < k.width_px; ++u) {
+  for (std::size_t run = 0; run + 1 < cuts.size(); ++run) {
+    const int u_begin = cuts[run];
+    const int u_end = std::min(cuts[run + 1], width);
+    if (u_begin >= width) break;
     pix.people.clear();
     for (const PersonGeom* g : row.people) {
-      if (u >= g->screen[cam].u0 && u <= g->screen[cam].u1) pix.people.push_back(g);
+      if (u_begin >= g->screen[cam].u0 && u_begin <= g->screen[cam].u1) pix.people.push_back(g);
     }
-    const std::size_t idx = row0 + static_cast<std::size_t>(u);
+    pix.boxes.clear();
+    for (const BoxGeom* b : row.boxes) {
+      if (u_begin >= b->screen[cam].u0 && u_begin <= b->screen[cam].u1) pix.boxes.push_back(b);
+    }
     std::uint64_t sig = 0;
     if (bg) {
       for (const PersonGeom* g : pix.people) sig = mix64(sig ^ g->key);
     }
-    if (bg && bg->valid[cam][idx] && bg->sig[cam][idx] == sig) {
-      float grey = bg->grey[cam][idx];
-      if (cam == 0) {
-        depth_row[u] = bg->depth[idx];
-        label_row[u] = bg->label[idx];
+    for (int u = u_begin; u < u_end; ++u) {
+      const std::size_t idx = row0 + static_cast<std::size_t>(u);
+      if (bg && bg->valid[cam][idx] && bg->sig[cam][idx] == sig) {
+        row.grey[static_cast<std::size_t>(u)] = bg->grey[cam][idx];
+        if (cam == 0) {
+          depth_row[u] = bg->depth[idx];
+          label_row[u] = bg->label[idx];
+        }
+        continue;
       }
-      if (f.sigma > 0.0f) {
-        grey += f.sigma * pixel_gaussian(f.gauss, stream, static_cast<std::uint32_t>(v * k.width_px + u));
-      }
-      grey_row[u] = to_grey(grey);
-      continue;
-    }
-    ++traced;
-    pix.boxes.clear();
-    for (const BoxGeom* b : row.boxes) {
-      if (u >= b->screen[cam].u0 && u <= b->screen[cam].u1) pix.boxes.push_back(b);
-    }
-    float sum = 0.0f;
-    bool centre_done = false;
-    for (int sy = 0; sy < ss; ++sy) {
-      const double yc = (v + (sy + 0.5) * inv_ss - 0.5 - k.cy_px) * inv_f;
-      for (int sx = 0; sx < ss; ++sx) {
-        const double xc = (u + (sx + 0.5) * inv_ss - 0.5 - k.cx_px) * inv_f;
-        const Vec3 d{R[0] * xc + R[1] * yc + R[2], R[3] * xc + R[4] * yc + R[5],
-                     R[6] * xc + R[7] * yc + R[8]};
-        trace(f, table, pix, cp.o, d, h);
-        sum += radiance(f, h, cp, d, inv_f);
-        if (ss == 1 && cam == 0) {
+      ++traced;
+      float sum = 0.0f;
+      if (ss == 1) {
+        const Vec3 d = trace_ray(f, table, pix, cp, sub_rows[0], xcol[u], h);
+        sum += radiance(f, h, cp, d, step, inv_f);
+        if (cam == 0) {
           depth_row[u] = h.kind == SurfaceKind::kNone ? std::numeric_limits<float>::infinity()
                                                       : static_cast<float>(h.t);
           label_row[u] = label_of(f, h);
-          centre_done = true;
+        }
+      } else {
+        for (int sy = 0; sy < ss; ++sy) {
+          const RowRays& rr = sub_rows[static_cast<std::size_t>(sy)];
+          for (int sx = 0; sx < ss; ++sx) {
+            const Vec3 d = trace_ray(f, table, pix, cp, rr, xcol[sx * width + u], h);
+            sum += radiance(f, h, cp, d, step, inv_f);
+          }
+        }
+        if (cam == 0) {
+          trace_ray(f, table, pix, cp, centre_row, f.xcentre[u], h);
+          depth_row[u] = h.kind == SurfaceKind::kNone ? std::numeric_limits<float>::infinity()
+                                                      : static_cast<float>(h.t);
+          label_row[u] = label_of(f, h);
+        }
+      }
+      const float grey = sum * static_cast<float>(inv_ss * inv_ss);
+      row.grey[static_cast<std::size_t>(u)] = grey;
+      if (bg) {
+        bg->valid[cam][idx] = 1;
+        bg->sig[cam][idx] = sig;
+        bg->grey[cam][idx] = grey;
+        if (cam == 0) {
+          bg->depth[idx] = depth_row[u];
+          bg->label[idx] = label_row[u];
         }
       }
     }
-    if (cam == 0 && !centre_done) {
-      const double xc = (u - k.cx_px) * inv_f;
-      const double yc = (v - k.cy_px) * inv_f;
-      const Vec3 d{R[0] * xc + R[1] * yc + R[2], R[3] * xc + R[4] * yc + R[5],
-                   R[6] * xc + R[7] * yc + R[8]};
-      trace(f, table, pix, cp.o, d, h);
-      depth_row[u] = h.kind == SurfaceKind::kNone ? std::numeric_limits<float>::infinity()
-                                                  : static_cast<float>(h.t);
-      label_row[u] = label_of(f, h);
+  }
+  // Image noise in a pass of its own: its table look-ups miss the cache, and with no other work
+  // between them the processor overlaps many of them.
+  if (f.sigma > 0.0f) {
+    const auto p0 = static_cast<std::uint32_t>(v * width);
+    for (int u = 0; u < width; ++u) {
+      const float g = pixel_gaussian(f.gauss, stream, p0 + static_cast<std::uint32_t>(u));
+      grey_row[u] = to_grey(row.grey[static_cast<std::size_t>(u)] + f.sigma * g);
     }
-    float grey = sum * static_cast<float>(inv_ss * inv_ss);
-    if (bg) {
-      bg->valid[cam][idx] = 1;
-      bg->sig[cam][idx] = sig;
-      bg->grey[cam][idx] = grey;
-      if (cam == 0) {
-        bg->depth[idx] = depth_row[u];
-        bg->label[idx] = label_row[u];
-      }
-    }
-    if (f.sigma > 0.0f) {
-      grey +=
-          f.sigma * pixel_gaussian(f.gauss, stream, static_cast<std::uint32_t>(v * k.width_px + u));
-    }
-    grey_row[u] = to_grey(grey);
+  } else {
+    for (int u = 0; u < width; ++u) grey_row[u] = to_grey(row.grey[static_cast<std::size_t>(u)]);
   }
   return traced;
 }
@@ -814,6 +916,8 @@ struct StereoRenderer::Impl {
   std::vector<detail::BoxGeom> boxes;
   std::array<detail::WallTable, 2> walls;
   detail::BackgroundCache background;
+  std::vector<double> xcol;
+  std::vector<double> xcentre;
 };
 
 StereoRenderer::StereoRenderer(StereoCameraConfig config) : impl_(std::make_unique<Impl>()) {
@@ -935,6 +1039,27 @@ void StereoRenderer::render(const StaticScene& scene, std::span<const Person> pe
     f.background = &bg;
   }
   f.textures = scene.textures_.get();
+  f.has_map = scene.has_map();
+  {
+    // The x of every column's rays, as each pixel computed it.
+    const double inv_f = 1.0 / k.fx_px;
+    const double inv_ss = 1.0 / f.ss;
+    impl_->xcol.resize(static_cast<std::size_t>(f.ss) * k.width_px);
+    impl_->xcentre.resize(static_cast<std::size_t>(k.width_px));
+    for (int u = 0; u < k.width_px; ++u) {
+      for (int sx = 0; sx < f.ss; ++sx) {
+        impl_->xcol[static_cast<std::size_t>(sx) * k.width_px + u] =
+            (u + (sx + 0.5) * inv_ss - 0.5 - k.cx_px) * inv_f;
+      }
+      impl_->xcentre[static_cast<std::size_t>(u)] = (u - k.cx_px) * inv_f;
+    }
+    f.xcol = impl_->xcol.data();
+    f.xcentre = impl_->xcentre.data();
+    for (int c = 0; c < 2; ++c) {
+      const auto& R = f.cam[c].R;
+      f.step[c] = {R[0] * inv_f, R[3] * inv_f, R[6] * inv_f};
+    }
+  }
   for (int c = 0; c < 2; ++c) {
     build_wall_table(scene, f.cam[c], k, impl_->walls[c]);
     f.walls[c] = &impl_->walls[c];
@@ -952,6 +1077,7 @@ void StereoRenderer::render(const StaticScene& scene, std::span<const Person> pe
       s->people.reserve(impl_->people.size());
       s->boxes.reserve(impl_->boxes.size());
     }
+    row.grey.resize(static_cast<std::size_t>(k.width_px));
     std::size_t n = 0;
     for (int j = next.fetch_add(1); j < jobs; j = next.fetch_add(1)) {
       n += static_cast<std::size_t>(render_row(f, j / k.height_px, j % k.height_px, row, pix));
