@@ -138,33 +138,45 @@ void MipTexture::build(int width, int height, double texel_m,
   inv_period_y_ = 1.0 / period_y_;
   levels_.clear();
   Level l0;
-  l0.w = width;
-  l0.h = height;
+  l0.resize(width, height);
   l0.scale = 1.0f;
-  l0.texels.resize(static_cast<std::size_t>(width) * height);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
-      l0.texels[static_cast<std::size_t>(y) * width + x] =
+      l0.texels[static_cast<std::size_t>(y) * l0.stride + x] =
           static_cast<std::uint8_t>(clamp01(albedo(x, y)) * 255.0f + 0.5f);
     }
   }
+  l0.wrap_edges();
   levels_.push_back(std::move(l0));
   while (levels_.back().w > 1 && levels_.back().h > 1) {
     const Level& p = levels_.back();
     Level l;
-    l.w = p.w / 2;
-    l.h = p.h / 2;
+    l.resize(p.w / 2, p.h / 2);
     l.scale = p.scale * 0.5f;
-    l.texels.resize(static_cast<std::size_t>(l.w) * l.h);
     for (int y = 0; y < l.h; ++y) {
       for (int x = 0; x < l.w; ++x) {
-        const std::size_t i = static_cast<std::size_t>(2 * y) * p.w + 2 * x;
-        const int s = p.texels[i] + p.texels[i + 1] + p.texels[i + p.w] + p.texels[i + p.w + 1];
-        l.texels[static_cast<std::size_t>(y) * l.w + x] = static_cast<std::uint8_t>((s + 2) / 4);
+        const int s = p.at(2 * x, 2 * y) + p.at(2 * x + 1, 2 * y) + p.at(2 * x, 2 * y + 1) +
+                      p.at(2 * x + 1, 2 * y + 1);
+        l.texels[static_cast<std::size_t>(y) * l.stride + x] = static_cast<std::uint8_t>((s + 2) / 4);
       }
     }
+    l.wrap_edges();
     levels_.push_back(std::move(l));
   }
+}
+
+void MipTexture::Level::resize(int width, int height) {
+  w = width;
+  h = height;
+  mask_x = width - 1;
+  mask_y = height - 1;
+  stride = static_cast<std::size_t>(width) + 1;
+  texels.assign(stride * (static_cast<std::size_t>(height) + 1), 0);
+}
+
+void MipTexture::Level::wrap_edges() {
+  for (int y = 0; y < h; ++y) texels[static_cast<std::size_t>(y) * stride + w] = at(0, y);
+  for (int x = 0; x <= w; ++x) texels[static_cast<std::size_t>(h) * stride + x] = at(x, 0);
 }
 
 std::shared_ptr<const SceneTextures> scene_textures(const SceneStyle& style) {

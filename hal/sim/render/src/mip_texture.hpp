@@ -22,23 +22,28 @@ class MipTexture {
   void build(int width, int height, double texel_m,
              const std::function<float(int ix, int iy)>& albedo);
 
-  // Albedo at (x_m, y_m) (wrapped) averaged over about footprint_m.
-  float sample(double x_m, double y_m, float footprint_m) const {
+  // Albedo at (x_m, y_m) (wrapped) averaged over about footprint_m. Inlined: it runs once per
+  // pixel of floor, walls and ceiling.
+  [[gnu::always_inline]] float sample(double x_m, double y_m, float footprint_m) const {
     // Wrap once into the period, then work in float texel units.
     const double wx = x_m - floor_d(x_m * inv_period_x_) * period_x_;
     const double wy = y_m - floor_d(y_m * inv_period_y_) * period_y_;
     const auto fx = static_cast<float>(wx * inv_texel_);
     const auto fy = static_cast<float>(wy * inv_texel_);
     const float ratio = footprint_m * static_cast<float>(inv_texel_);
-    if (ratio <= 1.0f) return bilinear(levels_[0], fx, fy);
+    const Level* levels = levels_.data();
+    if (ratio <= 1.0f) return bilinear(levels[0], fx, fy);
     const float lod = fast_log2(ratio);
     const auto l0 = static_cast<std::size_t>(lod);
-    if (l0 + 1 >= levels_.size())
-      return bilinear(levels_.back(), fx * levels_.back().scale, fy * levels_.back().scale);
+    if (l0 + 1 >= levels_.size()) {
+      const Level& last = levels_.back();
+      return bilinear(last, fx * last.scale, fy * last.scale);
+    }
     const float f = lod - static_cast<float>(l0);
-    const float a = bilinear(levels_[l0], fx * levels_[l0].scale, fy * levels_[l0].scale);
-    const float b =
-        bilinear(levels_[l0 + 1], fx * levels_[l0 + 1].scale, fy * levels_[l0 + 1].scale);
+    const Level& la = levels[l0];
+    const Level& lb = levels[l0 + 1];
+    const float a = bilinear(la, fx * la.scale, fy * la.scale);
+    const float b = bilinear(lb, fx * lb.scale, fy * lb.scale);
     return a + f * (b - a);
   }
 
@@ -46,11 +51,20 @@ class MipTexture {
   double period_y_m() const { return height_ * texel_m_; }
 
  private:
+  // A level of w x h texels, stored with its first column repeated after the last and its first
+  // row after the last (stride w + 1): the texel right of any texel, wrapping, is the next byte,
+  // and the one below it, wrapping, is one stride further.
   struct Level {
     int w = 0;
     int h = 0;
+    int mask_x = 0;  // w - 1 (w and h are powers of two)
+    int mask_y = 0;
+    std::size_t stride = 0;
     float scale = 1.0f;  // level texels per level-0 texel
     std::vector<std::uint8_t> texels;
+    std::uint8_t at(int x, int y) const { return texels[static_cast<std::size_t>(y) * stride + x]; }
+    void resize(int width, int height);
+    void wrap_edges();  // copies the first column and row into the padding
   };
 
   // floor without a libm call (baseline x86-64 has no rounding instruction); |v| < 2^62.
@@ -78,14 +92,10 @@ class MipTexture {
     const auto iy0 = static_cast<int>(ty + 1.0f) - 1;
     const float fx = tx - static_cast<float>(ix0);
     const float fy = ty - static_cast<float>(iy0);
-    const int mx = l.w - 1;
-    const int my = l.h - 1;
-    const std::size_t x0 = static_cast<std::size_t>(ix0 & mx);
-    const std::size_t x1 = static_cast<std::size_t>((ix0 + 1) & mx);
-    const std::size_t r0 = static_cast<std::size_t>(iy0 & my) * static_cast<std::size_t>(l.w);
-    const std::size_t r1 = static_cast<std::size_t>((iy0 + 1) & my) * static_cast<std::size_t>(l.w);
-    const std::uint8_t* t = l.texels.data();
-    const float a00 = t[r0 + x0], a10 = t[r0 + x1], a01 = t[r1 + x0], a11 = t[r1 + x1];
+    const std::uint8_t* r0 = l.texels.data() + static_cast<std::size_t>(iy0 & l.mask_y) * l.stride +
+                             static_cast<std::size_t>(ix0 & l.mask_x);
+    const std::uint8_t* r1 = r0 + l.stride;
+    const float a00 = r0[0], a10 = r0[1], a01 = r1[0], a11 = r1[1];
     const float a = a00 + fx * (a10 - a00);
     const float b = a01 + fx * (a11 - a01);
     return (a + fy * (b - a)) * (1.0f / 255.0f);

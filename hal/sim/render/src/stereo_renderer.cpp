@@ -426,20 +426,6 @@ struct BackgroundCache {
   std::vector<Label> label;
 };
 
-struct RowScratch {
-  std::vector<const PersonGeom*> people;
-  std::vector<const BoxGeom*> boxes;
-  std::vector<float> grey;  // grey levels of the row before noise
-  std::vector<int> cuts;    // columns where the candidates change
-};
-
-// Lambertian shade of the axis-aligned normals of floor, ceiling and walls, computed once: the
-// same function of the same vectors, so the same floats as computing them per pixel.
-const float kShadeUp = shade({0.0, 0.0, 1.0});
-const float kShadeDown = shade({0.0, 0.0, -1.0});
-const float kShadeWall[2][2] = {{shade({0.0, -1.0, 0.0}), shade({0.0, 1.0, 0.0})},   // y faces
-                                {shade({-1.0, 0.0, 0.0}), shade({1.0, 0.0, 0.0})}};  // x faces
-
 // What a ray meets by its vertical direction alone: the floor or ceiling (as the start of its
 // hit), and the part of it inside the wall slab z in [0, wall_height] (t0 to min(t, b)). With no
 // roll every ray of an image row has the same d.z (see RowRays), so this is computed once per
@@ -451,6 +437,37 @@ struct VerticalPart {
   bool flat = false;   // horizontal ray: inside the slab all along, or never (blocked)
   bool blocked = false;
 };
+
+// How a hit is shaded. Floor, ceiling and walls take their albedo from a baked texture: their
+// grey level (before noise) is kExposure * baked->sample(sx, sy, fp) * shade, left to a pass of
+// its own over the row (radiance(Shading)); every other hit has its grey level in `grey`.
+struct Shading {
+  const MipTexture* baked = nullptr;
+  double sx = 0.0;
+  double sy = 0.0;
+  float fp = 0.0f;
+  float shade = 0.0f;
+  float grey = 0.0f;
+};
+
+struct RowScratch {
+  std::vector<const PersonGeom*> people;
+  std::vector<const BoxGeom*> boxes;
+  std::vector<float> grey;  // grey levels of the row before noise
+  std::vector<int> cuts;    // columns where the candidates change
+  std::vector<std::uint8_t> todo;
+  std::vector<Shading> shading;
+  std::vector<Vec3> dirs;            // of the pixels' rays (one per pixel)
+  std::vector<VerticalPart> vps;     // ... their vertical parts when not the row's
+  std::vector<Hit> hits;
+};
+
+// Lambertian shade of the axis-aligned normals of floor, ceiling and walls, computed once: the
+// same function of the same vectors, so the same floats as computing them per pixel.
+const float kShadeUp = shade({0.0, 0.0, 1.0});
+const float kShadeDown = shade({0.0, 0.0, -1.0});
+const float kShadeWall[2][2] = {{shade({0.0, -1.0, 0.0}), shade({0.0, 1.0, 0.0})},   // y faces
+                                {shade({-1.0, 0.0, 0.0}), shade({1.0, 0.0, 0.0})}};  // x faces
 
 VerticalPart vertical_part(const Frame& f, const Vec3& o, double dz) {
   const SceneStyle& st = f.scene->style();
@@ -486,10 +503,10 @@ VerticalPart vertical_part(const Frame& f, const Vec3& o, double dz) {
   return vp;
 }
 
-// The nearest hit along o + t d, given the ray's vertical part and the candidate people and boxes
-// of the pixel.
-inline void trace(const Frame& f, const WallTable& table, const RowScratch& cand, const Vec3& o,
-                  const Vec3& d, const VerticalPart& vp, Hit& h) {
+// The nearest of floor, ceiling and the candidate people and boxes of the pixel along o + t d,
+// given the ray's vertical part.
+inline void trace_objects(const Frame& f, const RowScratch& cand, const Vec3& o, const Vec3& d,
+                          const VerticalPart& vp, Hit& h) {
   h = vp.start;
   for (const PersonGeom* g : cand.people) {
     double ta = 0.0, tb = 0.0;
@@ -565,6 +582,11 @@ inline void trace(const Frame& f, const WallTable& table, const RowScratch& cand
     h.kind = SurfaceKind::kBox;
     h.index = b->index;
   }
+}
+
+// A wall nearer than the hit so far along o + t d replaces it.
+inline void trace_walls(const Frame& f, const WallTable& table, const Vec3& o, const Vec3& d,
+                        const VerticalPart& vp, Hit& h) {
   if (f.has_map) {
     // The wall slab: march the part of the ray inside it, up to the nearest hit so far.
     const double t0 = vp.t0;
@@ -610,11 +632,22 @@ inline void trace(const Frame& f, const WallTable& table, const RowScratch& cand
   }
 }
 
-// Grey level (before noise) of a hit seen along d from the camera; `step` is the camera's x axis
-// over the focal length (how far a ray moves for one pixel to the right).
-inline float radiance(const Frame& f, const Hit& h, const CameraPose& cam, const Vec3& d,
-                      const Vec3& step, double inv_focal) {
-  if (h.kind == SurfaceKind::kNone) return kExposure * kBackgroundAlbedo * 0.8f;
+// The nearest hit along o + t d.
+inline void trace(const Frame& f, const WallTable& table, const RowScratch& cand, const Vec3& o,
+                  const Vec3& d, const VerticalPart& vp, Hit& h) {
+  trace_objects(f, cand, o, d, vp, h);
+  trace_walls(f, table, o, d, vp, h);
+}
+
+// The shading of a hit seen along d from the camera; `step` is the camera's x axis over the focal
+// length (how far a ray moves for one pixel to the right).
+inline void shading(const Frame& f, const Hit& h, const CameraPose& cam, const Vec3& d,
+                    const Vec3& step, double inv_focal, Shading& s) {
+  s.baked = nullptr;
+  if (h.kind == SurfaceKind::kNone) {
+    s.grey = kExposure * kBackgroundAlbedo * 0.8f;
+    return;
+  }
   const Vec3 p = cam.o + h.t * d;
   // Footprint of the pixel on the surface along the image rows (the direction in which the two
   // cameras' samples differ): how far the hit moves for a one-pixel step to the right. Never less
@@ -627,16 +660,24 @@ inline float radiance(const Frame& f, const Hit& h, const CameraPose& cam, const
   const SceneTextures& tex = *f.textures;
   switch (h.kind) {
     case SurfaceKind::kFloor:
-      return kExposure * tex.floor.sample(p.x, p.y, fp) * kShadeUp;
+      s.baked = &tex.floor;
+      s.sx = p.x;
+      s.sy = p.y;
+      s.shade = kShadeUp;
+      break;
     case SurfaceKind::kCeiling:
-      return kExposure * tex.ceiling.sample(p.x, p.y, fp) * kShadeDown;
-    case SurfaceKind::kWall: {
+      s.baked = &tex.ceiling;
+      s.sx = p.x;
+      s.sy = p.y;
+      s.shade = kShadeDown;
+      break;
+    case SurfaceKind::kWall:
       // Faces across x run along y and vice versa; the two families are offset so that they differ.
-      const float a = h.x_face ? tex.wall.sample(p.y, p.z, fp)
-                               : tex.wall.sample(p.x + 1.37, p.z + 0.0, fp);
-      const double nc = h.x_face ? h.n.x : h.n.y;
-      return kExposure * a * kShadeWall[h.x_face ? 1 : 0][nc > 0.0 ? 1 : 0];
-    }
+      s.baked = &tex.wall;
+      s.sx = h.x_face ? p.y : p.x + 1.37;
+      s.sy = h.x_face ? p.z : p.z + 0.0;
+      s.shade = kShadeWall[h.x_face ? 1 : 0][(h.x_face ? h.n.x : h.n.y) > 0.0 ? 1 : 0];
+      break;
     case SurfaceKind::kBox: {
       float a = 0.5f;
       for (const BoxGeom& b : *f.boxes) {
@@ -645,16 +686,23 @@ inline float radiance(const Frame& f, const Hit& h, const CameraPose& cam, const
           break;
         }
       }
-      return kExposure * a * shade(h.n);
+      s.grey = kExposure * a * shade(h.n);
+      break;
     }
     case SurfaceKind::kPerson:
-      return kExposure *
-             person_albedo((*f.people)[static_cast<std::size_t>(h.index)], h.part, p, fp) *
-             shade(h.n);
+      s.grey = kExposure *
+               person_albedo((*f.people)[static_cast<std::size_t>(h.index)], h.part, p, fp) *
+               shade(h.n);
+      break;
     case SurfaceKind::kNone:
       break;
   }
-  return kExposure * 0.5f * shade(h.n);
+  s.fp = fp;
+}
+
+// Grey level (before noise) of a shaded hit.
+inline float radiance(const Shading& s) {
+  return s.baked ? kExposure * s.baked->sample(s.sx, s.sy, s.fp) * s.shade : s.grey;
 }
 
 Label label_of(const Frame& f, const Hit& h) {
@@ -760,6 +808,8 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
   }
   RowRays centre_row;  // depth and label with supersampling: the pixel centre
   if (ss > 1 && cam == 0) centre_row = row_rays(f, cp, (v - k.cy_px) * inv_f, f.xcentre[0]);
+  std::vector<std::uint8_t>& todo = row.todo;  // traced in this frame (not from the cache)
+  todo.assign(static_cast<std::size_t>(width), 0);
   Hit h;
   int traced = 0;
   for (std::size_t run = 0; run + 1 < cuts.size(); ++run) {
@@ -789,23 +839,32 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
         continue;
       }
       ++traced;
-      float sum = 0.0f;
+      todo[static_cast<std::size_t>(u)] = 1;
+      if (bg) {
+        bg->valid[cam][idx] = 1;
+        bg->sig[cam][idx] = sig;
+      }
+      Shading& sh = row.shading[static_cast<std::size_t>(u)];
       if (ss == 1) {
-        const Vec3 d = trace_ray(f, table, pix, cp, sub_rows[0], xcol[u], h);
-        sum += radiance(f, h, cp, d, step, inv_f);
-        if (cam == 0) {
-          depth_row[u] = h.kind == SurfaceKind::kNone ? std::numeric_limits<float>::infinity()
-                                                      : static_cast<float>(h.t);
-          label_row[u] = label_of(f, h);
-        }
+        // One ray per pixel: people and boxes now, the rest in passes over the row below.
+        const std::size_t i = static_cast<std::size_t>(u);
+        const RowRays& rr = sub_rows[0];
+        const Vec3 d = rr.dir(cp.R, xcol[u]);
+        row.dirs[i] = d;
+        if (!rr.uniform_dz) row.vps[i] = vertical_part(f, cp.o, d.z);
+        trace_objects(f, pix, cp.o, d, rr.uniform_dz ? rr.vp : row.vps[i], row.hits[i]);
       } else {
+        float sum = 0.0f;
         for (int sy = 0; sy < ss; ++sy) {
           const RowRays& rr = sub_rows[static_cast<std::size_t>(sy)];
           for (int sx = 0; sx < ss; ++sx) {
             const Vec3 d = trace_ray(f, table, pix, cp, rr, xcol[sx * width + u], h);
-            sum += radiance(f, h, cp, d, step, inv_f);
+            shading(f, h, cp, d, step, inv_f, sh);
+            sum += radiance(sh);
           }
         }
+        sh.baked = nullptr;
+        sh.grey = sum;
         if (cam == 0) {
           trace_ray(f, table, pix, cp, centre_row, f.xcentre[u], h);
           depth_row[u] = h.kind == SurfaceKind::kNone ? std::numeric_limits<float>::infinity()
@@ -813,16 +872,44 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
           label_row[u] = label_of(f, h);
         }
       }
-      const float grey = sum * static_cast<float>(inv_ss * inv_ss);
-      row.grey[static_cast<std::size_t>(u)] = grey;
-      if (bg) {
-        bg->valid[cam][idx] = 1;
-        bg->sig[cam][idx] = sig;
-        bg->grey[cam][idx] = grey;
-        if (cam == 0) {
-          bg->depth[idx] = depth_row[u];
-          bg->label[idx] = label_row[u];
-        }
+    }
+  }
+  // The rest of the work on one ray per pixel in passes over the row, each on every traced pixel:
+  // their steps are long chains of dependent operations, and in a short loop the processor works
+  // on the chains of several pixels at once. Walls first, then depth, label and shading.
+  if (ss == 1) {
+    const RowRays& rr = sub_rows[0];
+    for (int u = 0; u < width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(u);
+      if (!todo[i]) continue;
+      trace_walls(f, table, cp.o, row.dirs[i], rr.uniform_dz ? rr.vp : row.vps[i], row.hits[i]);
+    }
+    for (int u = 0; u < width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(u);
+      if (!todo[i]) continue;
+      const Hit& hit = row.hits[i];
+      shading(f, hit, cp, row.dirs[i], step, inv_f, row.shading[i]);
+      if (cam == 0) {
+        depth_row[u] = hit.kind == SurfaceKind::kNone ? std::numeric_limits<float>::infinity()
+                                                      : static_cast<float>(hit.t);
+        label_row[u] = label_of(f, hit);
+      }
+    }
+  }
+  // Then the textures.
+  for (int u = 0; u < width; ++u) {
+    if (!todo[static_cast<std::size_t>(u)]) continue;
+    // With one ray per pixel the sum of the pixel's rays is 0 + its radiance, as per ray.
+    float sum = 0.0f;
+    sum += radiance(row.shading[static_cast<std::size_t>(u)]);
+    const float grey = sum * static_cast<float>(inv_ss * inv_ss);
+    row.grey[static_cast<std::size_t>(u)] = grey;
+    if (bg) {
+      const std::size_t idx = row0 + static_cast<std::size_t>(u);
+      bg->grey[cam][idx] = grey;
+      if (cam == 0) {
+        bg->depth[idx] = depth_row[u];
+        bg->label[idx] = label_row[u];
       }
     }
   }
@@ -1078,6 +1165,10 @@ void StereoRenderer::render(const StaticScene& scene, std::span<const Person> pe
       s->boxes.reserve(impl_->boxes.size());
     }
     row.grey.resize(static_cast<std::size_t>(k.width_px));
+    row.shading.resize(static_cast<std::size_t>(k.width_px));
+    row.dirs.resize(static_cast<std::size_t>(k.width_px));
+    row.vps.resize(static_cast<std::size_t>(k.width_px));
+    row.hits.resize(static_cast<std::size_t>(k.width_px));
     std::size_t n = 0;
     for (int j = next.fetch_add(1); j < jobs; j = next.fetch_add(1)) {
       n += static_cast<std::size_t>(render_row(f, j / k.height_px, j % k.height_px, row, pix));
