@@ -163,6 +163,7 @@ void MipTexture::build(int width, int height, double texel_m,
     l.wrap_edges();
     levels_.push_back(std::move(l));
   }
+  n_levels_ = levels_.size();
 }
 
 void MipTexture::Level::resize(int width, int height) {

@@ -35,7 +35,7 @@ class MipTexture {
     if (ratio <= 1.0f) return bilinear(levels[0], fx, fy);
     const float lod = fast_log2(ratio);
     const auto l0 = static_cast<std::size_t>(lod);
-    if (l0 + 1 >= levels_.size()) {
+    if (l0 + 1 >= n_levels_) {
       const Level& last = levels_.back();
       return bilinear(last, fx * last.scale, fy * last.scale);
     }
@@ -108,6 +108,7 @@ class MipTexture {
   double period_x_ = 0.0, period_y_ = 0.0;
   double inv_period_x_ = 0.0, inv_period_y_ = 0.0;
   std::vector<Level> levels_;
+  std::size_t n_levels_ = 0;
 };
 
 struct SceneTextures {

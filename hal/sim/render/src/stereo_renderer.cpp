@@ -639,6 +639,35 @@ inline void trace(const Frame& f, const WallTable& table, const RowScratch& cand
   trace_walls(f, table, o, d, vp, h);
 }
 
+// dot(n, step) / dot(n, d) (0 when the ray grazes the surface). For the normals along an axis
+// (floor, ceiling, walls) the dot products are exactly +-step.c and +-d.c (the other terms are
+// +-0; a wall face's normal has its axis component nonzero in d), the same signs, so the quotient
+// is exactly step.c / d.c; only when step.c is +-0 may its zero sign differ, which the footprint
+// does not see (it squares it).
+inline double footprint_slope(const Hit& h, const Vec3& d, const Vec3& step) {
+  double dc = 0.0, sc = 0.0;
+  switch (h.kind) {
+    case SurfaceKind::kFloor:
+    case SurfaceKind::kCeiling:
+      dc = d.z;
+      sc = step.z;
+      break;
+    case SurfaceKind::kWall:
+      dc = h.x_face ? d.x : d.y;
+      sc = h.x_face ? step.x : step.y;
+      break;
+    default:
+      dc = 0.0;
+      break;
+  }
+  if (dc == 0.0) {  // any other normal (or a zero component): the dot products
+    const double nd = dot(h.n, d);
+    const double ns = dot(h.n, step);
+    return std::abs(nd) > 1e-12 ? ns / nd : 0.0;
+  }
+  return std::abs(dc) > 1e-12 ? sc / dc : 0.0;
+}
+
 // The shading of a hit seen along d from the camera; `step` is the camera's x axis over the focal
 // length (how far a ray moves for one pixel to the right).
 inline void shading(const Frame& f, const Hit& h, const CameraPose& cam, const Vec3& d,
@@ -652,9 +681,7 @@ inline void shading(const Frame& f, const Hit& h, const CameraPose& cam, const V
   // Footprint of the pixel on the surface along the image rows (the direction in which the two
   // cameras' samples differ): how far the hit moves for a one-pixel step to the right. Never less
   // than the footprint across the ray.
-  const double nd = dot(h.n, d);
-  const double ns = dot(h.n, step);
-  const Vec3 dp = h.t * (step - (std::abs(nd) > 1e-12 ? ns / nd : 0.0) * d);
+  const Vec3 dp = h.t * (step - footprint_slope(h, d, step) * d);
   const double across = h.t * std::sqrt(dot(d, d)) * inv_focal;
   const float fp = static_cast<float>(std::min(std::max(norm(dp), across), 20.0 * across));
   const SceneTextures& tex = *f.textures;
@@ -824,6 +851,7 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
     for (const BoxGeom* b : row.boxes) {
       if (u_begin >= b->screen[cam].u0 && u_begin <= b->screen[cam].u1) pix.boxes.push_back(b);
     }
+    const bool no_objects = pix.people.empty() && pix.boxes.empty();
     std::uint64_t sig = 0;
     if (bg) {
       for (const PersonGeom* g : pix.people) sig = mix64(sig ^ g->key);
@@ -852,7 +880,12 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
         const Vec3 d = rr.dir(cp.R, xcol[u]);
         row.dirs[i] = d;
         if (!rr.uniform_dz) row.vps[i] = vertical_part(f, cp.o, d.z);
-        trace_objects(f, pix, cp.o, d, rr.uniform_dz ? rr.vp : row.vps[i], row.hits[i]);
+        const VerticalPart& vp = rr.uniform_dz ? rr.vp : row.vps[i];
+        if (no_objects) {
+          row.hits[i] = vp.start;  // what trace_objects gives without candidates
+        } else {
+          trace_objects(f, pix, cp.o, d, vp, row.hits[i]);
+        }
       } else {
         float sum = 0.0f;
         for (int sy = 0; sy < ss; ++sy) {
@@ -874,42 +907,48 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
       }
     }
   }
-  // The rest of the work on one ray per pixel in passes over the row, each on every traced pixel:
-  // their steps are long chains of dependent operations, and in a short loop the processor works
-  // on the chains of several pixels at once. Walls first, then depth, label and shading.
-  if (ss == 1) {
-    const RowRays& rr = sub_rows[0];
-    for (int u = 0; u < width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(u);
-      if (!todo[i]) continue;
-      trace_walls(f, table, cp.o, row.dirs[i], rr.uniform_dz ? rr.vp : row.vps[i], row.hits[i]);
-    }
-    for (int u = 0; u < width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(u);
-      if (!todo[i]) continue;
-      const Hit& hit = row.hits[i];
-      shading(f, hit, cp, row.dirs[i], step, inv_f, row.shading[i]);
-      if (cam == 0) {
-        depth_row[u] = hit.kind == SurfaceKind::kNone ? std::numeric_limits<float>::infinity()
-                                                      : static_cast<float>(hit.t);
-        label_row[u] = label_of(f, hit);
+  // The rest of the work in passes over chunks of the row (small enough for their scratch to stay
+  // in the first-level cache), each pass on every traced pixel of the chunk: their steps are long
+  // chains of dependent operations, and in a short loop the processor works on the chains of
+  // several pixels at once. With one ray per pixel: walls, then depth, label and shading; then
+  // (for any number of rays) the baked textures.
+  constexpr int kChunk = 64;
+  const RowRays& rr = sub_rows[0];
+  for (int c0 = 0; c0 < width; c0 += kChunk) {
+    const int c1 = std::min(width, c0 + kChunk);
+    if (ss == 1) {
+      for (int u = c0; u < c1; ++u) {
+        const std::size_t i = static_cast<std::size_t>(u);
+        if (!todo[i]) continue;
+        trace_walls(f, table, cp.o, row.dirs[i], rr.uniform_dz ? rr.vp : row.vps[i], row.hits[i]);
+      }
+      for (int u = c0; u < c1; ++u) {
+        const std::size_t i = static_cast<std::size_t>(u);
+        if (!todo[i]) continue;
+        const Hit& hit = row.hits[i];
+        shading(f, hit, cp, row.dirs[i], step, inv_f, row.shading[i]);
+        if (cam == 0) {
+          depth_row[u] = hit.kind == SurfaceKind::kNone ? std::numeric_limits<float>::infinity()
+                                                        : static_cast<float>(hit.t);
+          label_row[u] = label_of(f, hit);
+        }
       }
     }
-  }
-  // Then the textures.
-  for (int u = 0; u < width; ++u) {
-    if (!todo[static_cast<std::size_t>(u)]) continue;
-    // With one ray per pixel the sum of the pixel's rays is 0 + its radiance, as per ray.
-    float sum = 0.0f;
-    sum += radiance(row.shading[static_cast<std::size_t>(u)]);
-    const float grey = sum * static_cast<float>(inv_ss * inv_ss);
-    row.grey[static_cast<std::size_t>(u)] = grey;
-    if (bg) {
-      const std::size_t idx = row0 + static_cast<std::size_t>(u);
-      bg->grey[cam][idx] = grey;
-      if (cam == 0) {
-        bg->depth[idx] = depth_row[u];
-        bg->label[idx] = label_row[u];
+    for (int u = c0; u < c1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(u);
+      if (!todo[i]) continue;
+      // With one ray per pixel the sum of the pixel's rays is 0 + its radiance, as per ray.
+      float sum = 0.0f;
+      sum += radiance(row.shading[i]);
+      const float grey = sum * static_cast<float>(inv_ss * inv_ss);
+      row.grey[i] = grey;
+      if (bg) {
+        const std::size_t idx = row0 + i;
+        bg->grey[cam][idx] = grey;
+        if (cam == 0) {
+          bg->depth[idx] = depth_row[u];
+          bg->label[idx] = label_row[u];
+        }
       }
     }
   }
