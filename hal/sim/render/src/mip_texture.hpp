@@ -22,35 +22,6 @@ class MipTexture {
   void build(int width, int height, double texel_m,
              const std::function<float(int ix, int iy)>& albedo);
 
-  // Albedo at (x_m, y_m) (wrapped) averaged over about footprint_m. Inlined: it runs once per
-  // pixel of floor, walls and ceiling.
-  [[gnu::always_inline]] float sample(double x_m, double y_m, float footprint_m) const {
-    // Wrap once into the period, then work in float texel units.
-    const double wx = x_m - floor_d(x_m * inv_period_x_) * period_x_;
-    const double wy = y_m - floor_d(y_m * inv_period_y_) * period_y_;
-    const auto fx = static_cast<float>(wx * inv_texel_);
-    const auto fy = static_cast<float>(wy * inv_texel_);
-    const float ratio = footprint_m * static_cast<float>(inv_texel_);
-    const Level* levels = levels_.data();
-    if (ratio <= 1.0f) return bilinear(levels[0], fx, fy);
-    const float lod = fast_log2(ratio);
-    const auto l0 = static_cast<std::size_t>(lod);
-    if (l0 + 1 >= n_levels_) {
-      const Level& last = levels_.back();
-      return bilinear(last, fx * last.scale, fy * last.scale);
-    }
-    const float f = lod - static_cast<float>(l0);
-    const Level& la = levels[l0];
-    const Level& lb = levels[l0 + 1];
-    const float a = bilinear(la, fx * la.scale, fy * la.scale);
-    const float b = bilinear(lb, fx * lb.scale, fy * lb.scale);
-    return a + f * (b - a);
-  }
-
-  double period_x_m() const { return width_ * texel_m_; }
-  double period_y_m() const { return height_ * texel_m_; }
-
- private:
   // A level of w x h texels, stored with its first column repeated after the last and its first
   // row after the last (stride w + 1): the texel right of any texel, wrapping, is the next byte,
   // and the one below it, wrapping, is one stride further.
@@ -67,6 +38,69 @@ class MipTexture {
     void wrap_edges();  // copies the first column and row into the padding
   };
 
+  // A sample in two steps: where() picks the levels and the texel coordinates in them, fetch()
+  // filters. A loop over many pixels can do all the first steps, then all the second ones: two
+  // short chains of dependent operations per pixel, which the processor overlaps across pixels
+  // better than one long one.
+  struct Lookup {
+    const Level* a = nullptr;
+    const Level* b = nullptr;  // null: level a alone
+    float ax = 0.0f, ay = 0.0f;
+    float bx = 0.0f, by = 0.0f;
+    float f = 0.0f;  // weight of level b
+  };
+
+  // Where the albedo at (x_m, y_m) (wrapped), averaged over about footprint_m, is read.
+  Lookup where(double x_m, double y_m, float footprint_m) const {
+    // Wrap once into the period, then work in float texel units.
+    const double wx = x_m - floor_d(x_m * inv_period_x_) * period_x_;
+    const double wy = y_m - floor_d(y_m * inv_period_y_) * period_y_;
+    const auto fx = static_cast<float>(wx * inv_texel_);
+    const auto fy = static_cast<float>(wy * inv_texel_);
+    const float ratio = footprint_m * static_cast<float>(inv_texel_);
+    const Level* levels = levels_.data();
+    Lookup q;
+    if (ratio <= 1.0f) {
+      q.a = &levels[0];
+      q.ax = fx;
+      q.ay = fy;
+      return q;
+    }
+    const float lod = fast_log2(ratio);
+    const auto l0 = static_cast<std::size_t>(lod);
+    if (l0 + 1 >= n_levels_) {
+      const Level& last = levels_.back();
+      q.a = &last;
+      q.ax = fx * last.scale;
+      q.ay = fy * last.scale;
+      return q;
+    }
+    q.f = lod - static_cast<float>(l0);
+    q.a = &levels[l0];
+    q.b = &levels[l0 + 1];
+    q.ax = fx * q.a->scale;
+    q.ay = fy * q.a->scale;
+    q.bx = fx * q.b->scale;
+    q.by = fy * q.b->scale;
+    return q;
+  }
+
+  // The albedo a lookup reads: trilinear between two levels, or bilinear in one.
+  static float fetch(const Lookup& q) {
+    if (!q.b) return bilinear(*q.a, q.ax, q.ay);
+    const float a = bilinear(*q.a, q.ax, q.ay);
+    const float b = bilinear(*q.b, q.bx, q.by);
+    return a + q.f * (b - a);
+  }
+
+  float sample(double x_m, double y_m, float footprint_m) const {
+    return fetch(where(x_m, y_m, footprint_m));
+  }
+
+  double period_x_m() const { return width_ * texel_m_; }
+  double period_y_m() const { return height_ * texel_m_; }
+
+ private:
   // floor without a libm call (baseline x86-64 has no rounding instruction); |v| < 2^62.
   static double floor_d(double v) {
     const auto i = static_cast<double>(static_cast<std::int64_t>(v));

@@ -460,6 +460,7 @@ struct RowScratch {
   std::vector<Vec3> dirs;            // of the pixels' rays (one per pixel)
   std::vector<VerticalPart> vps;     // ... their vertical parts when not the row's
   std::vector<Hit> hits;
+  std::vector<MipTexture::Lookup> lookups;
 };
 
 // Lambertian shade of the axis-aligned normals of floor, ceiling and walls, computed once: the
@@ -936,10 +937,17 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
     }
     for (int u = c0; u < c1; ++u) {
       const std::size_t i = static_cast<std::size_t>(u);
+      const Shading& sh = row.shading[i];
+      if (todo[i] && sh.baked) row.lookups[i] = sh.baked->where(sh.sx, sh.sy, sh.fp);
+    }
+    for (int u = c0; u < c1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(u);
       if (!todo[i]) continue;
-      // With one ray per pixel the sum of the pixel's rays is 0 + its radiance, as per ray.
+      const Shading& sh = row.shading[i];
+      // radiance(sh), its texture lookup done above. With one ray per pixel the sum of the
+      // pixel's rays is 0 + its radiance, as per ray.
       float sum = 0.0f;
-      sum += radiance(row.shading[i]);
+      sum += sh.baked ? kExposure * MipTexture::fetch(row.lookups[i]) * sh.shade : sh.grey;
       const float grey = sum * static_cast<float>(inv_ss * inv_ss);
       row.grey[i] = grey;
       if (bg) {
@@ -1208,6 +1216,7 @@ void StereoRenderer::render(const StaticScene& scene, std::span<const Person> pe
     row.dirs.resize(static_cast<std::size_t>(k.width_px));
     row.vps.resize(static_cast<std::size_t>(k.width_px));
     row.hits.resize(static_cast<std::size_t>(k.width_px));
+    row.lookups.resize(static_cast<std::size_t>(k.width_px));
     std::size_t n = 0;
     for (int j = next.fetch_add(1); j < jobs; j = next.fetch_add(1)) {
       n += static_cast<std::size_t>(render_row(f, j / k.height_px, j % k.height_px, row, pix));
