@@ -586,8 +586,10 @@ inline void trace_objects(const Frame& f, const RowScratch& cand, const Vec3& o,
 }
 
 // A wall nearer than the hit so far along o + t d replaces it.
-inline void trace_walls(const Frame& f, const WallTable& table, const Vec3& o, const Vec3& d,
-                        const VerticalPart& vp, Hit& h) {
+// Inlined: run per pixel, its loop keeps the table's fields in registers.
+[[gnu::always_inline]] inline void trace_walls(const Frame& f, const WallTable& table,
+                                               const Vec3& o, const Vec3& d,
+                                               const VerticalPart& vp, Hit& h) {
   if (f.has_map) {
     // The wall slab: march the part of the ray inside it, up to the nearest hit so far.
     const double t0 = vp.t0;
@@ -671,8 +673,9 @@ inline double footprint_slope(const Hit& h, const Vec3& d, const Vec3& step) {
 
 // The shading of a hit seen along d from the camera; `step` is the camera's x axis over the focal
 // length (how far a ray moves for one pixel to the right).
-inline void shading(const Frame& f, const Hit& h, const CameraPose& cam, const Vec3& d,
-                    const Vec3& step, double inv_focal, Shading& s) {
+[[gnu::always_inline]] inline void shading(const Frame& f, const Hit& h, const CameraPose& cam,
+                                           const Vec3& d, const Vec3& step, double inv_focal,
+                                           Shading& s) {
   s.baked = nullptr;
   if (h.kind == SurfaceKind::kNone) {
     s.grey = kExposure * kBackgroundAlbedo * 0.8f;
