@@ -25,6 +25,9 @@ target_include_directories(lineup_sim_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 find_package(Threads REQUIRED)
 target_link_libraries(lineup_sim_render PUBLIC Threads::Threads lineup::map
                                         PRIVATE opencv_core opencv_imgcodecs)
+# The renderer's per-pixel passes gain a few per cent from -O3 (lineup_bench_sim_render); the
+# images stay bit-identical (no fast-math: the golden-image test in test/sim_render checks).
+target_compile_options(lineup_sim_render PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
 if(COMMAND lineup_set_warnings)
   lineup_set_warnings(lineup_sim_render)
 endif()
