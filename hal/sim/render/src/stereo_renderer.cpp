@@ -456,6 +456,7 @@ struct RowScratch {
   std::vector<float> grey;  // grey levels of the row before noise
   std::vector<int> cuts;    // columns where the candidates change
   std::vector<std::uint8_t> todo;
+  std::vector<std::uint8_t> chunk_todo;
   std::vector<Shading> shading;
   std::vector<Vec3> dirs;            // of the pixels' rays (one per pixel)
   std::vector<VerticalPart> vps;     // ... their vertical parts when not the row's
@@ -841,6 +842,10 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
   if (ss > 1 && cam == 0) centre_row = row_rays(f, cp, (v - k.cy_px) * inv_f, f.xcentre[0]);
   std::vector<std::uint8_t>& todo = row.todo;  // traced in this frame (not from the cache)
   todo.assign(static_cast<std::size_t>(width), 0);
+  // The passes below work on chunks of kChunk pixels; chunk_todo: some pixel of it is traced.
+  constexpr int kChunk = 64;
+  std::vector<std::uint8_t>& chunk_todo = row.chunk_todo;
+  chunk_todo.assign(static_cast<std::size_t>((width + kChunk - 1) / kChunk), 0);
   Hit h;
   int traced = 0;
   for (std::size_t run = 0; run + 1 < cuts.size(); ++run) {
@@ -872,6 +877,7 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
       }
       ++traced;
       todo[static_cast<std::size_t>(u)] = 1;
+      chunk_todo[static_cast<std::size_t>(u / kChunk)] = 1;
       if (bg) {
         bg->valid[cam][idx] = 1;
         bg->sig[cam][idx] = sig;
@@ -916,9 +922,9 @@ int render_row(const Frame& f, int cam, int v, RowScratch& row, RowScratch& pix)
   // chains of dependent operations, and in a short loop the processor works on the chains of
   // several pixels at once. With one ray per pixel: walls, then depth, label and shading; then
   // (for any number of rays) the baked textures.
-  constexpr int kChunk = 64;
   const RowRays& rr = sub_rows[0];
   for (int c0 = 0; c0 < width; c0 += kChunk) {
+    if (!chunk_todo[static_cast<std::size_t>(c0 / kChunk)]) continue;  // all from the cache
     const int c1 = std::min(width, c0 + kChunk);
     if (ss == 1) {
       for (int u = c0; u < c1; ++u) {
