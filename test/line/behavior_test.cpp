@@ -570,8 +570,17 @@ TEST_CASE("behaviour in line: behind a still bystander who hides the line, steps
   // bystander facing along the line: by position and orientation the fourth in line. From behind
   // them the camera sees neither the point of service nor the line (seed 7201). The three ahead
   // are served and go; the bystander stays. Without looking past them the robot waits for good.
-  for (bool paper : {false, true}) {
-    INFO("paper_mode " << paper);
+  // A second bystander beside the line (seed 9323), still, nearer the point of service than the
+  // first and in the camera's view from the robot's place in line: seen when the line was
+  // ordered and not in it, they are not taken for the next one ahead (who would keep the robot
+  // waiting as long as they stand still).
+  struct Case {
+    bool paper;
+    bool side_bystander;
+  };
+  for (const Case k : {Case{false, false}, Case{true, false}, Case{false, true}}) {
+    const bool paper = k.paper;
+    INFO("paper_mode " << paper << ", side bystander " << k.side_bystander);
     BehaviorConfig cfg = mode(paper);
     cfg.stall_s = 5.0;
     cfg.answer_wait_s = 4.0;
@@ -579,6 +588,7 @@ TEST_CASE("behaviour in line: behind a still bystander who hides the line, steps
     rig.people = straight_line(3, 0.8);
     const TruePerson bystander{{-2.35, 0.45, 0.0}, 9};
     rig.people.push_back(bystander);
+    if (k.side_bystander) rig.people.push_back({{-0.8, -0.6, kPi / 2}, 10});
     rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
     rig.b.start(kPos, 0.0);
     REQUIRE(rig.run_until_state(State::kInLine, 200.0));

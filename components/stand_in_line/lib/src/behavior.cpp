@@ -258,6 +258,17 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
     view_.members.push_back(people[ordered.members[k]]);
     view_.gaps_m.push_back(ordered.gaps_m[k]);
   }
+  // The people seen now who are not in the line: never taken for someone ahead in it later
+  // (seed 9323: a bystander beside the line, nearer the point of service than the one in front,
+  // stood still; taken for the next one ahead, it kept the robot waiting for good).
+  {
+    std::size_t k = 0;
+    for (Track& t : tracks_) {
+      if (t.hits < 2 || t.bystander) continue;  // as usable_people()
+      t.off_line = std::find(ordered.members.begin(), ordered.members.end(), k) == ordered.members.end();
+      ++k;
+    }
+  }
   Pose2 join;
   std::string why;
   if (ordered.empty() && !cfg_.paper_mode && !looked_down_line_) {
@@ -565,7 +576,7 @@ bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& 
   const Track* ahead = nullptr;
   const double f_to_pos = norm(f_M - position(pos_));
   for (const Track& t : tracks_) {
-    if (t.hits < 2 || t.bystander || now_s - t.last_seen_s > 3.0) continue;
+    if (t.hits < 2 || t.bystander || t.off_line || now_s - t.last_seen_s > 3.0) continue;
     const Vec2 p = position(t.person.pose);
     if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos) continue;
     if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
@@ -765,7 +776,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
   // People ahead: the one in front, plus those seen further ahead lately.
   int ahead_count = 1;
   for (const Track& t : tracks_) {
-    if (t.hits < 2 || t.bystander || now_s - t.last_seen_s > 2.0) continue;
+    if (t.hits < 2 || t.bystander || t.off_line || now_s - t.last_seen_s > 2.0) continue;
     const Vec2 p = position(t.person.pose);
     if (norm(p - f_M) > 0.4 && norm(p - position(pos_)) < norm(f_M - position(pos_))) ++ahead_count;
   }

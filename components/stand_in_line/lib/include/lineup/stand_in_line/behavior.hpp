@@ -127,6 +127,7 @@ struct Track {
   int hits = 0;
   int misses = 0;
   bool bystander = false;  // judged not in line (asked, did not move up)
+  bool off_line = false;   // seen when the line was last ordered, and not in it
 };
 
 struct LineView {
