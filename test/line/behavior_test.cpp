@@ -170,6 +170,24 @@ RangePoints counter_face(const Pose2& robot, double reach_m = 4.0) {
   return p;
 }
 
+// Runs the rig until the robot is IN_LINE (REQUIREd within max_s): how near it came to `who`
+// (centre to centre) and whether it backed off from something unseen on the way.
+struct WayIn {
+  double nearest_m = 10.0;
+  bool backed_off = false;
+};
+WayIn run_into_line(Rig& rig, const Pose2& who, double max_s = 300.0) {
+  WayIn w;
+  REQUIRE(rig.run_until(
+      [&] {
+        w.nearest_m = std::min(w.nearest_m, norm(position(rig.robot) - position(who)));
+        w.backed_off = w.backed_off || rig.b.detail().find("backing off") != std::string::npos;
+        return rig.b.state() == State::kInLine;
+      },
+      max_s));
+  return w;
+}
+
 }  // namespace
 
 TEST_CASE("behaviour: approaches the observation point 1.5 m beside the point of service, on its side",
@@ -361,16 +379,9 @@ TEST_CASE("behaviour: a bystander on the way from the observation point: goes ro
     if (k.in_line == 2) rig.people.push_back({{-2.55, 0.45, 0.55}, 8});
     rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
     rig.b.start(kPos, 0.0);
-    double nearest = 10.0;
-    bool backed_off = false;
-    REQUIRE(rig.run_until(
-        [&] {
-          nearest = std::min(nearest, norm(position(rig.robot) - position(bystander.pose)));
-          backed_off = backed_off || rig.b.detail().find("backing off") != std::string::npos;
-          return rig.b.state() == State::kInLine;
-        },
-        300.0));
-    CHECK(backed_off == (k.camera_min_range_m > 0.9));
+    const WayIn w = run_into_line(rig, bystander.pose);
+    const double nearest = w.nearest_m;
+    CHECK(w.backed_off == (k.camera_min_range_m > 0.9));
     CHECK(rig.b.line().members.size() == static_cast<std::size_t>(k.in_line));
     CHECK(rig.robot.x_m == Approx(k.x_end_m).margin(0.2));
     CHECK(std::abs(rig.robot.y_m) < 0.2);
@@ -398,16 +409,9 @@ TEST_CASE("behaviour: someone the camera does not see blocks the way in: taken f
     return legs_all_round(r.robot, all);
   };
   rig.b.start(kPos, 0.0);
-  double nearest = 10.0;
-  bool backed_off = false;
-  REQUIRE(rig.run_until(
-      [&] {
-        nearest = std::min(nearest, norm(position(rig.robot) - position(unseen.pose)));
-        backed_off = backed_off || rig.b.detail().find("backing off") != std::string::npos;
-        return rig.b.state() == State::kInLine;
-      },
-      300.0));
-  CHECK(backed_off);
+  const WayIn w = run_into_line(rig, unseen.pose);
+  const double nearest = w.nearest_m;
+  CHECK(w.backed_off);
   CHECK(rig.b.line().members.size() == 2);
   CHECK(rig.robot.x_m == Approx(-1.65).margin(0.15));
   CHECK(std::abs(rig.robot.y_m) < 0.15);
@@ -431,13 +435,7 @@ TEST_CASE("behaviour: someone unseen beside the way: the sonar keeps the robot o
       return legs_all_round(r.robot, all);
     };
     rig.b.start(kPos, 0.0);
-    double nearest = 10.0;
-    REQUIRE(rig.run_until(
-        [&] {
-          nearest = std::min(nearest, norm(position(rig.robot) - position(unseen.pose)));
-          return rig.b.state() == State::kInLine;
-        },
-        300.0));
+    const double nearest = run_into_line(rig, unseen.pose).nearest_m;
     CHECK(rig.b.line().members.size() == 5);
     CHECK(nearest > kContactM);
   }
