@@ -110,23 +110,30 @@ Rig beside_line(BehaviorConfig cfg, int n) {
   return rig;
 }
 
-// Range points of people's legs (two circles each) for the laser stripe, by ray casting.
+// The distance along the ray from `from` in direction `a` to the nearest leg (two circles of
+// 0.07 m, 0.2 m apart, each person), or `max_m`.
+double leg_range_m(const Vec2& from, double a, const std::vector<TruePerson>& people, double max_m) {
+  double best = max_m;
+  for (const auto& p : people) {
+    for (double side : {-0.1, 0.1}) {
+      const Vec2 c = position(p.pose) + side * unit(p.pose.theta_rad + 0.5 * kPi);
+      const Vec2 oc = from - c;
+      const double bq = dot(oc, unit(a)), cq = dot(oc, oc) - 0.07 * 0.07, disc = bq * bq - cq;
+      if (disc >= 0.0 && -bq - std::sqrt(disc) > 0.0) best = std::min(best, -bq - std::sqrt(disc));
+    }
+  }
+  return best;
+}
+
+// Range points of people's legs for the laser stripe (64 rays over 30 degrees), by ray casting.
 RangePoints legs_in_front(const Pose2& robot, const std::vector<TruePerson>& people) {
   RangePoints r;
   r.laser_valid = r.sonar_valid = true;
   const Vec2 mount = to_world(robot, {0.28, 0.0});
   for (int i = 0; i < 64; ++i) {
     const double a = robot.theta_rad - 0.2618 + 0.5236 * i / 63.0;
-    double best = 4.0;
-    for (const auto& p : people) {
-      for (double side : {-0.1, 0.1}) {
-        const Vec2 c = position(p.pose) + side * unit(p.pose.theta_rad + 0.5 * kPi);
-        const Vec2 oc = mount - c;
-        const double bq = dot(oc, unit(a)), cq = dot(oc, oc) - 0.07 * 0.07, disc = bq * bq - cq;
-        if (disc >= 0.0 && -bq - std::sqrt(disc) > 0.0) best = std::min(best, -bq - std::sqrt(disc));
-      }
-    }
-    if (best < 4.0) r.laser_R.push_back(to_body(robot, mount + best * unit(a)));
+    const double range = leg_range_m(mount, a, people, 4.0);
+    if (range < 4.0) r.laser_R.push_back(to_body(robot, mount + range * unit(a)));
   }
   return r;
 }
@@ -141,14 +148,7 @@ RangePoints legs_all_round(const Pose2& robot, const std::vector<TruePerson>& pe
     double best = 6.5;
     for (int j = 0; j < 7; ++j) {
       const double a = robot.theta_rad + axis + (j - 3) * (25.0 * kPi / 180.0) / 6.0;
-      for (const auto& p : people) {
-        for (double side : {-0.1, 0.1}) {
-          const Vec2 c = position(p.pose) + side * unit(p.pose.theta_rad + 0.5 * kPi);
-          const Vec2 oc = from - c;
-          const double bq = dot(oc, unit(a)), cq = dot(oc, oc) - 0.07 * 0.07, disc = bq * bq - cq;
-          if (disc >= 0.0 && -bq - std::sqrt(disc) > 0.0) best = std::min(best, -bq - std::sqrt(disc));
-        }
-      }
+      best = std::min(best, leg_range_m(from, a, people, 6.5));
     }
     if (best < 6.5) r.sonar_R.push_back((0.31 + best) * unit(axis));
   }
