@@ -102,7 +102,6 @@ void Behavior::start(const Pose2& point_of_service, double now_s) {
   looked_down_line_ = false;
   backoff_from_.reset();
   backoff_goal_.reset();
-  unseen_body_M_.reset();
   asked_s_.reset();
   front_still_since_s_.reset();
   front_last_M_.reset();
@@ -350,8 +349,7 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
   set_state(State::kJoining, why, now_s);
 }
 
-double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m, Vec2* limit_R,
-                                   bool sonar_as_legs) const {
+double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m) const {
   // Range sensors see legs (laser, sonar); shoulders and arms reach further out: every echo
   // except the counter's face stands for a body kBodyMarginM wide around it.
   constexpr double kBodyMarginM = 0.18;
@@ -360,11 +358,7 @@ double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m, Vec2* lim
   auto consider = [&](const Vec2& q, double margin) {
     const double R = r + margin;
     if (q.x_m <= 0.0 || q.x_m > within_m + R || std::abs(q.y_m) > R) return;  // beyond the goal: no matter
-    const double free_m = q.x_m - std::sqrt(std::max(0.0, R * R - q.y_m * q.y_m));
-    if (free_m < c) {
-      c = free_m;
-      if (limit_R) *limit_R = q;
-    }
+    c = std::min(c, q.x_m - std::sqrt(std::max(0.0, R * R - q.y_m * q.y_m)));
   };
   if (ranges_.laser_valid) {
     for (const Vec2& p : ranges_.laser_R) consider(p, on_counter(X_MR, p, 0.06) ? 0.0 : kBodyMarginM);
@@ -373,37 +367,22 @@ double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m, Vec2* lim
     // An echo may come from anywhere in the beam (25 deg): its axis and two rays beside it.
     for (const Vec2& p : ranges_.sonar_R) {
       const double range = norm(p), bearing = std::atan2(p.y_m, p.x_m);
-      const double margin = on_counter(X_MR, p, 0.15) ? 0.0 : (sonar_as_legs ? 1.0 : 0.5) * kBodyMarginM;
+      const double margin = on_counter(X_MR, p, 0.15) ? 0.0 : 0.5 * kBodyMarginM;
       for (double spread : {-0.1, 0.0, 0.1}) consider(range * unit(bearing + spread), margin);
     }
   }
   return c;
 }
 
-std::vector<Vec2> Behavior::bodies_off_line() const {
-  auto member = [&](const Vec2& p) {
-    return std::any_of(view_.members.begin(), view_.members.end(),
-                       [&](const Person& m) { return norm(position(m.pose) - p) < 0.4; });
-  };
-  std::vector<Vec2> out;
-  bool explained = false;
-  for (const Track& t : tracks_) {
-    if (t.hits < 2 || t.last_seen_s < last_people_s_ - kTrackForgetS) continue;
-    const Vec2 p = position(t.person.pose);
-    if (unseen_body_M_ && norm(p - *unseen_body_M_) < 0.5) explained = true;
-    if (!member(p)) out.push_back(p);  // the line's people are followed by their own spacing rules
-  }
-  if (unseen_body_M_ && !explained && !member(*unseen_body_M_) &&
-      std::max(last_people_s_, last_step_s_) - unseen_body_s_ <= kTrackForgetS) {
-    out.push_back(*unseen_body_M_);
-  }
-  return out;
-}
-
 double Behavior::tracked_clearance_ahead_m(const Pose2& X_MR, double within_m) const {
   const double R = cfg_.robot_radius_m + kTrackedBodyRadiusM;
   double c = kInf;
-  for (const Vec2& p_M : bodies_off_line()) {
+  for (const Track& t : tracks_) {
+    if (t.hits < 2 || t.last_seen_s < last_people_s_ - kTrackForgetS) continue;
+    const Vec2 p_M = position(t.person.pose);
+    const bool member = std::any_of(view_.members.begin(), view_.members.end(),
+                                    [&](const Person& m) { return norm(position(m.pose) - p_M) < 0.4; });
+    if (member) continue;  // the line's people are followed by their own spacing rules
     const Vec2 q = to_body(X_MR, p_M);
     if (q.x_m <= 0.0 || q.x_m > within_m + R || std::abs(q.y_m) >= R) continue;  // behind: no matter
     c = std::min(c, q.x_m - std::sqrt(R * R - q.y_m * q.y_m));
@@ -453,20 +432,7 @@ bool Behavior::blocker_off_line(const Pose2& X_MR, Vec2* where_M) const {
   // The nearest person tracked in the corridor ahead; off the line when none of the people the
   // robot is joining stands there.
   const Track* nearest = blocker_track(X_MR);
-  if (!nearest) {
-    // Nobody tracked there: the unseen body, if it stands in the corridor (else nobody known:
-    // maybe someone in line the camera missed).
-    const std::vector<Vec2> bodies = bodies_off_line();
-    if (!unseen_body_M_ || std::find_if(bodies.begin(), bodies.end(), [&](const Vec2& b) {
-                             return norm(b - *unseen_body_M_) < 1e-9;
-                           }) == bodies.end()) {
-      return false;
-    }
-    const Vec2 q = to_body(X_MR, *unseen_body_M_);
-    if (q.x_m <= 0.0 || q.x_m >= 1.3 || std::abs(q.y_m) > cfg_.robot_radius_m + 0.35) return false;
-    if (where_M) *where_M = *unseen_body_M_;
-    return true;
-  }
+  if (!nearest) return false;  // nobody known: maybe someone in line the camera missed
   if (where_M) *where_M = position(nearest->person.pose);
   for (const Person& m : view_.members) {
     if (norm(position(m.pose) - position(nearest->person.pose)) < 0.4) return false;
@@ -582,9 +548,7 @@ Command Behavior::drive_to(const Pose2& X_MR, const Pose2& goal, bool final_head
       c.v_mps = 0.0;
     } else {
       c.v_mps = std::min({cfg_.max_speed_mps, 0.6 * dist + 0.02, std::sqrt(2.0 * cfg_.accel_mps2 * dist)});
-      // Beyond the paper: sonar echoes stand for bodies as wide as laser echoes do (a bystander
-      // off the laser's fan, seen by the sonar only, was touched in passing: seed 9405).
-      if (clearance_ahead_m(X_MR, dist, nullptr, !cfg_.paper_mode) < cfg_.stop_clearance_m ||
+      if (clearance_ahead_m(X_MR, dist) < cfg_.stop_clearance_m ||
           (!cfg_.paper_mode && tracked_clearance_ahead_m(X_MR, dist) < kTrackedStopM)) {
         c.v_mps = 0.0;
         blocked_ = true;
@@ -823,7 +787,6 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
 Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving) {
   Command c;
   last_pan_ = head_pan_rad;
-  last_step_s_ = now_s;
   if (pending_say_) {
     c.say = pending_say_;
     pending_say_.reset();
@@ -924,14 +887,6 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         !same_spot(backoff_goal_, position(target))) {
       backoff_goal_ = position(target);
       backoff_from_ = position(X_MR);
-      // Taken for a person until a track explains it (seeds 9405, 9414: the camera, too near to
-      // see them, never did, and the robot drove on into them), unless it is the counter.
-      Vec2 echo_R;
-      if (clearance_ahead_m(X_MR, norm(position(target) - position(X_MR)), &echo_R) < kInf &&
-          !on_counter(X_MR, echo_R, 0.1)) {
-        unseen_body_M_ = to_world(X_MR, echo_R + 0.1 * unit(std::atan2(echo_R.y_m, echo_R.x_m)));
-        unseen_body_s_ = now_s;
-      }
       backoff_detail_ = detail_;
       detail_ = "the way is blocked by something not seen: backing off to look at it";
       return d;

@@ -177,11 +177,7 @@ class Behavior {
   bool in_view(const Vec2& p_M, const Pose2& X_MR, double pan_rad) const;
   bool spot_taken(const Pose2& spot) const;
   Command drive_to(const Pose2& X_MR, const Pose2& goal, bool final_heading, Command c) const;
-  // The free way ahead (within within_m) by the range sensors; the echo that limits it, in the
-  // robot frame, in *limit_R. sonar_as_legs: a sonar echo stands for a body as wide round it as a
-  // laser echo does (else half as wide: the sonar's echoes sit on its beams' axes).
-  double clearance_ahead_m(const Pose2& X_MR, double within_m, Vec2* limit_R = nullptr,
-                           bool sonar_as_legs = false) const;
+  double clearance_ahead_m(const Pose2& X_MR, double within_m) const;
   // Beyond the paper: the free way ahead (within within_m) before the robot's rim reaches a
   // tracked person who is not one of the line's members, taken as a disc of
   // kTrackedBodyRadiusM around their detected centre (range sensors see legs; shoulders and
@@ -238,7 +234,6 @@ class Behavior {
   int replans_ = 0;
   double last_pan_ = 0.0;
   double last_people_s_ = -1e9;  // stamp of the latest people message
-  double last_step_s_ = -1e9;    // time of the latest step()
   bool have_pose_ = false;
   // In line: the one in front and the question.
   std::optional<double> asked_s_;
@@ -250,13 +245,6 @@ class Behavior {
   std::optional<Vec2> blocked_look_goal_;  // the goal it last looked from where it was blocked
   std::optional<Vec2> backoff_from_;       // backing off from an unseen blocker: where it started
   std::optional<Vec2> backoff_goal_;       // the goal it last backed off for
-  // Beyond the paper: what blocked the way unseen by the camera (too near), taken for a person
-  // standing there (their legs' echo, 0.1 m further on), and when.
-  std::optional<Vec2> unseen_body_M_;
-  double unseen_body_s_ = 0.0;
-  // The person-sized bodies not in the line that block the way: tracks, and the unseen body
-  // while no track explains it.
-  std::vector<Vec2> bodies_off_line() const;
   std::string backoff_detail_;             // the detail before backing off, shown again after
   bool looked_down_line_ = false;          // nobody at the point of service: looked down the line
   std::optional<std::pair<Vec2, Vec2>> counter_M_;  // a point of the counter's face and its normal
