@@ -138,6 +138,23 @@ RangePoints legs_in_front(const Pose2& robot, const std::vector<TruePerson>& peo
   return r;
 }
 
+// The laser's legs plus a ring of 24 sonars (25-degree beams from a 0.31 m ring, 7 rays each,
+// the nearest leg surface in the beam reported on its axis, as the simulator's).
+RangePoints legs_all_round(const Pose2& robot, const std::vector<TruePerson>& people) {
+  RangePoints r = legs_in_front(robot, people);
+  for (int k = 0; k < 24; ++k) {
+    const double axis = 2.0 * kPi * k / 24.0;
+    const Vec2 from = to_world(robot, 0.31 * unit(axis));
+    double best = 6.5;
+    for (int j = 0; j < 7; ++j) {
+      const double a = robot.theta_rad + axis + (j - 3) * (25.0 * kPi / 180.0) / 6.0;
+      best = std::min(best, leg_range_m(from, a, people, 6.5));
+    }
+    if (best < 6.5) r.sonar_R.push_back((0.31 + best) * unit(axis));
+  }
+  return r;
+}
+
 // The laser stripe on a flat counter face at x = 0.5 (the point of service is 0.5 m from it),
 // seen only from within `reach_m` of the robot's centre.
 RangePoints counter_face(const Pose2& robot, double reach_m = 4.0) {
@@ -368,6 +385,29 @@ TEST_CASE("behaviour: a bystander on the way from the observation point: goes ro
     CHECK(rig.b.line().members.size() == static_cast<std::size_t>(k.in_line));
     CHECK(rig.robot.x_m == Approx(k.x_end_m).margin(0.2));
     CHECK(std::abs(rig.robot.y_m) < 0.2);
+    CHECK(nearest > kContactM);
+  }
+}
+
+// Seed 9405: someone the camera does not see (too near), a little off the robot's way, where
+// the laser's fan (30 degrees) does not reach: only the sonar ring sees their legs. Their
+// shoulders and arms reach 0.23 m beyond the legs' centres, so while moving into place the
+// sonar's echoes keep the robot off as far as the laser's do.
+TEST_CASE("behaviour: someone unseen beside the way: the sonar keeps the robot off their body",
+          "[behavior][bystander]") {
+  for (const double y : {-1.95, -1.05}) {
+    INFO("unseen at y " << y);
+    Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+    rig.people = straight_line(5, 0.9);
+    const TruePerson unseen{{-1.0, y, kPi / 2}, 9};
+    rig.ranges = [unseen](const Rig& r) {
+      std::vector<TruePerson> all = r.people;
+      all.push_back(unseen);
+      return legs_all_round(r.robot, all);
+    };
+    rig.b.start(kPos, 0.0);
+    const double nearest = run_into_line(rig, unseen.pose).nearest_m;
+    CHECK(rig.b.line().members.size() == 5);
     CHECK(nearest > kContactM);
   }
 }

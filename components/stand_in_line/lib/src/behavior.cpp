@@ -349,7 +349,7 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
   set_state(State::kJoining, why, now_s);
 }
 
-double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m) const {
+double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m, bool sonar_as_legs) const {
   // Range sensors see legs (laser, sonar); shoulders and arms reach further out: every echo
   // except the counter's face stands for a body kBodyMarginM wide around it.
   constexpr double kBodyMarginM = 0.18;
@@ -367,7 +367,7 @@ double Behavior::clearance_ahead_m(const Pose2& X_MR, double within_m) const {
     // An echo may come from anywhere in the beam (25 deg): its axis and two rays beside it.
     for (const Vec2& p : ranges_.sonar_R) {
       const double range = norm(p), bearing = std::atan2(p.y_m, p.x_m);
-      const double margin = on_counter(X_MR, p, 0.15) ? 0.0 : 0.5 * kBodyMarginM;
+      const double margin = on_counter(X_MR, p, 0.15) ? 0.0 : (sonar_as_legs ? 1.0 : 0.5) * kBodyMarginM;
       for (double spread : {-0.1, 0.0, 0.1}) consider(range * unit(bearing + spread), margin);
     }
   }
@@ -548,7 +548,12 @@ Command Behavior::drive_to(const Pose2& X_MR, const Pose2& goal, bool final_head
       c.v_mps = 0.0;
     } else {
       c.v_mps = std::min({cfg_.max_speed_mps, 0.6 * dist + 0.02, std::sqrt(2.0 * cfg_.accel_mps2 * dist)});
-      if (clearance_ahead_m(X_MR, dist) < cfg_.stop_clearance_m ||
+      // Beyond the paper: while moving into place, sonar echoes stand for bodies as wide as laser
+      // echoes do (a bystander off the laser's fan, seen by the sonar only, was touched in
+      // passing: seed 9405).
+      const bool sonar_as_legs =
+          !cfg_.paper_mode && (state_ == State::kSearching || state_ == State::kJoining);
+      if (clearance_ahead_m(X_MR, dist, sonar_as_legs) < cfg_.stop_clearance_m ||
           (!cfg_.paper_mode && tracked_clearance_ahead_m(X_MR, dist) < kTrackedStopM)) {
         c.v_mps = 0.0;
         blocked_ = true;

@@ -177,7 +177,9 @@ class Behavior {
   bool in_view(const Vec2& p_M, const Pose2& X_MR, double pan_rad) const;
   bool spot_taken(const Pose2& spot) const;
   Command drive_to(const Pose2& X_MR, const Pose2& goal, bool final_heading, Command c) const;
-  double clearance_ahead_m(const Pose2& X_MR, double within_m) const;
+  // sonar_as_legs: a sonar echo stands for a body as wide round it as a laser echo does (else
+  // half as wide: the sonar's echoes sit on its beams' axes).
+  double clearance_ahead_m(const Pose2& X_MR, double within_m, bool sonar_as_legs = false) const;
   // Beyond the paper: the free way ahead (within within_m) before the robot's rim reaches a
   // tracked person who is not one of the line's members, taken as a disc of
   // kTrackedBodyRadiusM around their detected centre (range sensors see legs; shoulders and
