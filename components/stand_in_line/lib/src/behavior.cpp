@@ -24,6 +24,9 @@ constexpr double kTrackForgetS = 10.0;        // tracks not seen this long do no
 bool same_spot(const std::optional<Vec2>& remembered, const Vec2& goal) {
   return remembered && norm(*remembered - goal) < 0.3;
 }
+
+// A track the line is ordered from: seen twice, not judged a bystander.
+bool usable(const Track& t) { return t.hits >= 2 && !t.bystander; }
 constexpr double kOccluderHalfWidthM = 0.35;  // a person hides what is behind them this far to each side
 constexpr double kOccluderGapM = 0.25;        // ... when nearer the camera by at least this
 
@@ -138,9 +141,14 @@ void Behavior::leave(double now_s) {
 std::vector<Person> Behavior::usable_people() const {
   std::vector<Person> out;
   for (const Track& t : tracks_) {
-    if (t.hits >= 2 && !t.bystander) out.push_back(t.person);
+    if (usable(t)) out.push_back(t.person);
   }
   return out;
+}
+
+bool Behavior::is_member(const Vec2& p_M) const {
+  return std::any_of(view_.members.begin(), view_.members.end(),
+                     [&](const Person& m) { return norm(position(m.pose) - p_M) < 0.4; });
 }
 
 bool Behavior::in_view(const Vec2& p_M, const Pose2& X_MR, double pan_rad) const {
@@ -235,7 +243,7 @@ bool Behavior::spot_taken(const Pose2& spot) const {
   const std::optional<Vec2> last =
       view_.members.empty() ? std::nullopt : std::optional<Vec2>(position(view_.members.back().pose));
   for (const Track& t : tracks_) {
-    if (t.hits < 2 || t.bystander) continue;
+    if (!usable(t)) continue;
     const Vec2 p = position(t.person.pose);
     if (last && norm(p - *last) < 0.3) continue;
     if (norm(p - s) < std::max(0.45, ps_.radius_m(0.0) - 0.1)) return true;
@@ -264,7 +272,7 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
   {
     std::size_t k = 0;
     for (Track& t : tracks_) {
-      if (t.hits < 2 || t.bystander) continue;  // as usable_people()
+      if (!usable(t)) continue;  // the indices are usable_people()'s
       t.off_line = std::find(ordered.members.begin(), ordered.members.end(), k) == ordered.members.end();
       ++k;
     }
@@ -380,9 +388,7 @@ double Behavior::tracked_clearance_ahead_m(const Pose2& X_MR, double within_m) c
   for (const Track& t : tracks_) {
     if (t.hits < 2 || t.last_seen_s < last_people_s_ - kTrackForgetS) continue;
     const Vec2 p_M = position(t.person.pose);
-    const bool member = std::any_of(view_.members.begin(), view_.members.end(),
-                                    [&](const Person& m) { return norm(position(m.pose) - p_M) < 0.4; });
-    if (member) continue;  // the line's people are followed by their own spacing rules
+    if (is_member(p_M)) continue;  // the line's people are followed by their own spacing rules
     const Vec2 q = to_body(X_MR, p_M);
     if (q.x_m <= 0.0 || q.x_m > within_m + R || std::abs(q.y_m) >= R) continue;  // behind: no matter
     c = std::min(c, q.x_m - std::sqrt(R * R - q.y_m * q.y_m));
@@ -434,10 +440,7 @@ bool Behavior::blocker_off_line(const Pose2& X_MR, Vec2* where_M) const {
   const Track* nearest = blocker_track(X_MR);
   if (!nearest) return false;  // nobody known: maybe someone in line the camera missed
   if (where_M) *where_M = position(nearest->person.pose);
-  for (const Person& m : view_.members) {
-    if (norm(position(m.pose) - position(nearest->person.pose)) < 0.4) return false;
-  }
-  return true;
+  return !is_member(position(nearest->person.pose));
 }
 
 double Behavior::clearance_behind_m() const {
@@ -581,7 +584,7 @@ bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& 
   const Track* ahead = nullptr;
   const double f_to_pos = norm(f_M - position(pos_));
   for (const Track& t : tracks_) {
-    if (t.hits < 2 || t.bystander || t.off_line || now_s - t.last_seen_s > 3.0) continue;
+    if (!usable(t) || t.off_line || now_s - t.last_seen_s > 3.0) continue;
     const Vec2 p = position(t.person.pose);
     if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos) continue;
     if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
@@ -670,7 +673,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
     Pose2 target{pos_.x_m, pos_.y_m, wrap_angle(pos_.theta_rad + kPi)};
     double best_d = kInf;
     for (const Track& t : tracks_) {
-      if (t.hits < 2 || t.bystander || now_s - t.last_seen_s > 5.0) continue;
+      if (!usable(t) || now_s - t.last_seen_s > 5.0) continue;
       const Vec2 p = position(t.person.pose);
       const double d = norm(p - position(X_MR));
       if (norm(p - position(pos_)) < to_pos - 0.3 && d < best_d) {
@@ -781,7 +784,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
   // People ahead: the one in front, plus those seen further ahead lately.
   int ahead_count = 1;
   for (const Track& t : tracks_) {
-    if (t.hits < 2 || t.bystander || t.off_line || now_s - t.last_seen_s > 2.0) continue;
+    if (!usable(t) || t.off_line || now_s - t.last_seen_s > 2.0) continue;
     const Vec2 p = position(t.person.pose);
     if (norm(p - f_M) > 0.4 && norm(p - position(pos_)) < norm(f_M - position(pos_))) ++ahead_count;
   }

@@ -174,6 +174,8 @@ class Behavior {
   void begin_look(const Vec2& target, double now_s);
   void evaluate(double now_s, const Pose2& X_MR);
   std::vector<Person> usable_people() const;
+  // Whether one of the people the robot is joining (the line's members) stands within 0.4 m.
+  bool is_member(const Vec2& p_M) const;
   bool in_view(const Vec2& p_M, const Pose2& X_MR, double pan_rad) const;
   bool spot_taken(const Pose2& spot) const;
   Command drive_to(const Pose2& X_MR, const Pose2& goal, bool final_heading, Command c) const;
