@@ -15,7 +15,7 @@
 // | sim/cup/state    | out | msg::CupState        | state   | 5 Hz, and on change          | the World's cup holder |
 // | sim/camera/stereo | out | msg::StereoFrame    | sensor  | camera_rate_hz (5 Hz; 0 off) | rendered pair, loaned; stamp = time shown |
 // | sim/cup/image    | out | msg::MonoImage       | sensor  | cup_camera_rate_hz (5 Hz)    | cup-holder camera, lighting flicker |
-// | sim/camera/stereo/rate | in | msg::CameraDemand | state | the stereo driver on demand | render every n-th pair (n = camera_rate_hz / rate_hz); 0 = none |
+// | sim/camera/stereo/rate | in | msg::CameraDemand | state | the stereo driver on demand | render a pair at least 1 / rate_hz after the last (at most camera_rate_hz); 0 = none |
 // | sim/head/state   | in  | msg::PanTiltState    | state   | from the sim PanTilt backend | head pan/tilt for the cameras |
 // | sim/base/cmd     | in  | msg::VelocityCommand | command | from the sim base backend    | m/s, rad/s             |
 // | sim/speech/heard | in  | msg::SpeechRequest   | event   | from the sim speech backend  | what the attendant hears |
@@ -208,6 +208,7 @@ class Simulator final : public lineup::Component {
     truth_every_ = every(truth_hz);
     cup_every_ = every(5.0);
     camera_every_ = camera_hz > 0.0 ? every(camera_hz) : 0;
+    camera_period_ = camera_every_;  // every pair until a driver on demand asks for fewer
     trace_every_ = every(1.0 / trace_every_s);
     if (!trace_dir_.empty()) {
       std::error_code ec;
@@ -235,19 +236,21 @@ class Simulator final : public lineup::Component {
         head_.pan_rad = h.pan_rad();
         head_.tilt_rad = h.tilt_rad();
       });
-      // A driver on demand asks for fewer pairs (none while nobody needs them); each asked rate
-      // is met by rendering every camera_divider_-th pair of camera_rate_hz.
-      rate_sub_ = ctx.subscribe(topics::kSimCameraStereoRate, [this, camera_hz](const msg::CameraDemand& d) {
+      // A driver on demand asks for fewer pairs (none while nobody needs them): a pair is then
+      // rendered once at least 1 / rate_hz after the last one (never faster than camera_rate_hz),
+      // so that the asked rate is met exactly and no pair is rendered for the driver to drop.
+      rate_sub_ = ctx.subscribe(topics::kSimCameraStereoRate, [this, step_s](const msg::CameraDemand& d) {
         const double r = d.rate_hz();
-        const std::uint64_t before = camera_divider_;
+        const std::uint64_t before = camera_period_;
         if (!std::isfinite(r) || r < 0.0) {
           ctx_->log().warn("sim/camera/stereo/rate: rate_hz {} ignored", r);
           return;
         }
-        camera_divider_ = r <= 0.0 ? 0 : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::floor(camera_hz / r + 1e-9)));
-        if (camera_divider_ != before)
-          ctx_->log().debug("stereo pairs: {}", camera_divider_ == 0 ? std::string("none asked for")
-                                                                      : fmt::format("{:.2f} Hz", camera_hz / static_cast<double>(camera_divider_)));
+        camera_period_ =
+            r <= 0.0 ? 0 : std::max<std::uint64_t>(camera_every_, static_cast<std::uint64_t>(std::ceil(1.0 / (r * step_s) - 1e-6)));
+        if (camera_period_ != before)
+          ctx_->log().debug("stereo pairs: {}", camera_period_ == 0 ? std::string("none asked for")
+                                                                     : fmt::format("{:.2f} Hz", 1.0 / (static_cast<double>(camera_period_) * step_s)));
       });
     }
 
@@ -409,10 +412,11 @@ class Simulator final : public lineup::Component {
   }
   // The next step would reach a camera tick while the previous pair is still rendering.
   bool blocked_by_render() const { return render_busy_ && camera_tick(tick_ + 1); }
-  // A step at which a pair is rendered: every camera_every_ steps, thinned by the rate the sim
-  // backend of the stereo driver asks for (sim/camera/stereo/rate; camera_divider_ 0 = none).
+  // A step at which a pair is rendered: camera_period_ steps after the last one (camera_every_
+  // until the sim backend of the stereo driver asks for a rate: sim/camera/stereo/rate; 0 = none).
   bool camera_tick(std::uint64_t t) const {
-    return camera_every_ > 0 && camera_divider_ > 0 && t % (camera_every_ * camera_divider_) == 0;
+    if (camera_every_ == 0 || camera_period_ == 0) return false;
+    return have_rendered_tick_ ? t >= last_render_tick_ + camera_period_ : t % camera_every_ == 0;
   }
   void submit_render() {
     if (!render_ || render_busy_ || camera_pub_.matched() == 0) return;
@@ -423,6 +427,8 @@ class Simulator final : public lineup::Component {
     job.robot_pose = world_->robot_state().pose;
     job.head = head_;
     render_busy_ = true;
+    last_render_tick_ = tick_;
+    have_rendered_tick_ = true;
     render_->submit(std::move(job));
   }
   // On the executor, after the render thread finished a job.
@@ -729,7 +735,9 @@ class Simulator final : public lineup::Component {
   std::uint64_t pairs_rendered_ = 0;       // for the log at deactivation
   std::uint64_t pairs_mostly_traced_ = 0;  // more than half of the pixels ray-cast
   double traced_share_sum_ = 0.0;
-  std::uint64_t camera_divider_ = 1;  // render every n-th of those (the driver's rate); 0 = none
+  std::uint64_t camera_period_ = 0;   // steps between pairs (set with camera_every_; the driver's rate); 0 = none
+  std::uint64_t last_render_tick_ = 0;  // the step of the last pair submitted
+  bool have_rendered_tick_ = false;
   lineup::Subscription rate_sub_;
   std::uint64_t camera_seq_ = 0, camera_no_loan_ = 0, render_generation_ = 0;
   render::StereoCameraConfig camera_config_;

@@ -26,7 +26,7 @@
 // (0.5), stall_s (12), answer_wait_s (8), front_reaction_s (3), peek_aside_m (0.5), peek_interval_s (60),
 // control_rate_hz (10), pose_timeout_s (5),
 // camera_rate_hz (100: as fast as the camera goes), joining_camera_rate_hz (2.5),
-// driving_camera_rate_hz (2), in_line_camera_rate_hz (2), head_tilt_deg (-8: up).
+// driving_camera_rate_hz (1.25), in_line_camera_rate_hz (1.25), head_tilt_deg (-8: up).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -128,7 +128,7 @@ class StandInLine final : public lineup::Component {
     camera_rate_hz_ = p.get_in_range<double>("camera_rate_hz", 100.0, 0.0, 1000.0,
                                              "stereo pairs asked for while the line is looked at (camera/stereo/demand), Hz");
     driving_camera_rate_hz_ = p.get_in_range<double>(
-        "driving_camera_rate_hz", 2.0, 0.0, 1000.0,
+        "driving_camera_rate_hz", 1.25, 0.0, 1000.0,
         "stereo pairs asked for while driving to the observation point or down the line between looks, Hz");
     joining_camera_rate_hz_ = p.get_in_range<double>(
         "joining_camera_rate_hz", 2.5, 0.0, 1000.0,
@@ -139,7 +139,7 @@ class StandInLine final : public lineup::Component {
                          "-8 keeps the head of a 2 m person in view from 1.2 m and the floor from 3.8 m") *
                      line::kPi / 180.0;
     in_line_camera_rate_hz_ = p.get_in_range<double>(
-        "in_line_camera_rate_hz", 2.0, 0.0, 1000.0,
+        "in_line_camera_rate_hz", 1.25, 0.0, 1000.0,
         "stereo pairs asked for while waiting in line, Hz (the one in front is followed by laser and sonar)");
 
     cmd_pub_ = ctx.publisher(topics::kLineCmdVel);

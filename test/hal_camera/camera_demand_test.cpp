@@ -103,17 +103,20 @@ TEST_CASE("stereo camera on demand: nothing rendered unless asked, the asked rat
   REQUIRE(eventually([&] { return sim_now_s() > t1 + 1.0; }, 10000ms));
   CHECK(counts().first == r0);
 
-  // 2.5 Hz asked of a 5 Hz camera: every other pair, 0.4 s apart in simulated time.
-  ask("looker", 2.5f, 1000.0f);
+  // 2 Hz asked of a 5 Hz camera (not a divisor of it): a pair 0.5 s apart in simulated time, and
+  // every pair rendered is published (none rendered for the driver to drop).
+  ask("looker", 2.0f, 1000.0f);
   REQUIRE(eventually([&] { return counts().second >= 6; }, 20000ms));
   {
     std::lock_guard lock(seen.m);
     for (std::size_t i = r0 + 1; i < seen.rendered_ns.size(); ++i) {
-      CHECK(static_cast<double>(seen.rendered_ns[i] - seen.rendered_ns[i - 1]) * 1e-9 == Approx(0.4).margin(1e-6));
+      CHECK(static_cast<double>(seen.rendered_ns[i] - seen.rendered_ns[i - 1]) * 1e-9 == Approx(0.5).margin(1e-6));
     }
     for (std::size_t i = 1; i < seen.published_ns.size(); ++i) {
-      CHECK(static_cast<double>(seen.published_ns[i] - seen.published_ns[i - 1]) * 1e-9 == Approx(0.4).margin(1e-6));
+      CHECK(static_cast<double>(seen.published_ns[i] - seen.published_ns[i - 1]) * 1e-9 == Approx(0.5).margin(1e-6));
     }
+    // Each render of the demand's time was published (the last may still be on its way).
+    CHECK(seen.rendered_ns.size() - r0 <= seen.published_ns.size() + 1);
   }
 
   // A second requester wants more: the highest live demand counts (5 Hz, 0.2 s apart).
@@ -125,7 +128,7 @@ TEST_CASE("stereo camera on demand: nothing rendered unless asked, the asked rat
     const auto n = seen.published_ns.size();
     CHECK(static_cast<double>(seen.published_ns[n - 1] - seen.published_ns[n - 2]) * 1e-9 == Approx(0.2).margin(1e-6));
   }
-  // ... and when it expires (not refreshed), back to 2.5 Hz.
+  // ... and when it expires (not refreshed), back to 2 Hz.
   const double t2 = sim_now_s();
   REQUIRE(eventually([&] { return sim_now_s() > t2 + 2.0; }, 10000ms));
   const auto [r_mid, p_mid] = counts();
@@ -133,7 +136,7 @@ TEST_CASE("stereo camera on demand: nothing rendered unless asked, the asked rat
   {
     std::lock_guard lock(seen.m);
     const auto n = seen.published_ns.size();
-    CHECK(static_cast<double>(seen.published_ns[n - 1] - seen.published_ns[n - 2]) * 1e-9 == Approx(0.4).margin(1e-6));
+    CHECK(static_cast<double>(seen.published_ns[n - 1] - seen.published_ns[n - 2]) * 1e-9 == Approx(0.5).margin(1e-6));
   }
 
   // Withdrawn (rate 0): the renders stop.

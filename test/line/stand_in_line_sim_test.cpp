@@ -193,7 +193,7 @@ void stand_in_line_on(const std::string& scenario) {
   CHECK_FALSE(run.in_line_at_join.empty());
   // The camera: every pair while joining, in_line_camera_rate_hz (2 Hz) once in line.
   CHECK(run.joining_max_demand_hz == 100.0f);
-  CHECK(run.in_line_last_demand_hz == 2.0f);
+  CHECK(run.in_line_last_demand_hz == 1.25f);
 }
 
 }  // namespace
