@@ -75,9 +75,11 @@ TEST_CASE("in the simulator, nav/pose converges from a start 0.5 m and 20 degree
     if (!first_pose) first_pose = e;
     poses.push_back(e);
   });
-  auto corr_sub = obs.context.subscribe(lineup::topics::kNavMapOdom, [&](const lineup::msg::PoseEstimate&) {
+  std::optional<std::uint64_t> first_correction_ns;
+  auto corr_sub = obs.context.subscribe(lineup::topics::kNavMapOdom, [&](const lineup::msg::PoseEstimate& e) {
     std::lock_guard<std::mutex> lock(m);
     ++corrections;
+    if (!first_correction_ns || e.header().stamp_ns() < *first_correction_ns) first_correction_ns = e.header().stamp_ns();
   });
   auto cmd = obs.context.publisher(lineup::topics::kBaseCmdVel);
 
@@ -125,10 +127,19 @@ TEST_CASE("in the simulator, nav/pose converges from a start 0.5 m and 20 degree
   INFO("poses " << poses.size() << ", truths " << truth.size() << ", matched " << errors.size());
   REQUIRE(errors.size() > 200);
   // At the start (before the first update) the filter knows it is not localized, and it is about
-  // 0.5 m off the true start, lab_home (5, 11).
+  // 0.5 m off the true start, lab_home (5, 11): every pose stamped before the first correction.
+  // (The observer may match the localizer's writer only after the first updates, 1 run in 4 on a
+  // quiet machine, so there may be none; mcl_test checks the filter's own start.)
   REQUIRE(first_pose);
-  CHECK(first_pose->localized() == 0);
-  CHECK(std::hypot(first_pose->pose().x_m() - 5.0, first_pose->pose().y_m() - 11.0) > 0.3);
+  REQUIRE(first_correction_ns);
+  int before_update = 0;
+  for (const auto& e : poses) {
+    if (e.header().stamp_ns() >= *first_correction_ns) continue;
+    ++before_update;
+    CHECK(e.localized() == 0);
+    CHECK(std::hypot(e.pose().x_m() - 5.0, e.pose().y_m() - 11.0) > 0.3);
+  }
+  INFO("poses before the first correction: " << before_update);
   // Convergence: within 15 s of simulated time (3 m of driving) the error is small and stays so.
   const double t0 = errors.front().t_s;
   double s2 = 0, h2 = 0, max_m = 0, max_rad = 0;
