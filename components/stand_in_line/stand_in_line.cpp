@@ -23,7 +23,7 @@
 // Parameters (docs/components/stand_in_line.md): paper_mode (false), personal_space_file
 // ("personal_space.yaml", relative to config/), max_speed_mps (0.20), max_omega_radps (0.6),
 // observe_offset_m (1.5), observe_side (0 = the robot's side), look_frames (3), join_fraction
-// (0.5), stall_s (12), answer_wait_s (8), front_reaction_s (3), peek_aside_m (0.5), peek_interval_s (60),
+// (0.5), stall_s (12), answer_wait_s (8), front_reaction_s (3), peek_stall_s (25), peek_aside_m (0.5), peek_interval_s (60),
 // control_rate_hz (10), pose_timeout_s (5),
 // camera_rate_hz (100: as fast as the camera goes), joining_camera_rate_hz (2.5),
 // driving_camera_rate_hz (1.25), in_line_camera_rate_hz (1.25), head_tilt_deg (-8: up).
@@ -105,6 +105,9 @@ class StandInLine final : public lineup::Component {
     c.front_reaction_s = p.get_in_range<double>(
         "front_reaction_s", 3.0, 0.0, 60.0,
         "the one ahead counts as moved on only this long after the one in front last moved, s");
+    c.peek_stall_s = p.get_in_range<double>(
+        "peek_stall_s", 25.0, 1.0, 600.0,
+        "the one in front still this long, hiding the line ahead: step aside and look past them, s (>= stall_s)");
     c.peek_aside_m = p.get_in_range<double>("peek_aside_m", 0.5, 0.1, 1.0,
                                             "step this far aside to look past a still one in front, m");
     c.peek_interval_s = p.get_in_range<double>("peek_interval_s", 60.0, 1.0, 3600.0,

@@ -622,6 +622,40 @@ TEST_CASE("behaviour in line: straight behind a line, the hidden ones ahead are 
   CHECK(rig.b.state() == State::kInLine);
 }
 
+TEST_CASE("behaviour in line: looking past a still one in front, comes back when they move up",
+          "[behavior][occlusion]") {
+  // Four in a straight line, all still: after peek_stall_s the robot steps aside to look past the
+  // one in front (from straight behind them it cannot see the point of service). Meanwhile the
+  // head is served and the rest move up one place: the robot breaks off, goes back to its place
+  // and follows them, instead of finishing its look out of its place while the gap opens (seed
+  // 9411: 20 s, and the spacing out of the band for 9 % of its wait).
+  BehaviorConfig cfg = mode(false);
+  cfg.stall_s = 5.0;
+  cfg.peek_stall_s = 8.0;
+  Rig rig = beside_line(cfg, 4);
+  rig.ranges = [](const Rig& r) { return legs_in_front(r.robot, r.people); };
+  REQUIRE(rig.run_until_state(State::kInLine, 300.0));
+  rig.run_until([] { return false; }, 2.0);
+  const Pose2 place = rig.robot;
+  REQUIRE(rig.run_until([&] { return norm(position(rig.robot) - position(place)) > 0.1; }, 60.0));
+  rig.people.erase(rig.people.begin());
+  for (auto& p : rig.people) p.pose.x_m += 0.8;
+  const double moved_s = rig.t;
+  // Back behind the new last (x = -1.6) at the spacing it had (0.85 m), facing them.
+  const double want_x = place.x_m + 0.8;
+  REQUIRE(rig.run_until(
+      [&] {
+        return std::abs(rig.robot.x_m - want_x) < 0.1 && std::abs(rig.robot.y_m - place.y_m) < 0.1 &&
+               std::abs(wrap_angle(rig.robot.theta_rad - place.theta_rad)) < 0.1;
+      },
+      60.0));
+  const double back_s = rig.t - moved_s;
+  INFO("back in line " << back_s << " s after they moved up; " << rig.b.detail());
+  CHECK(back_s < 12.0);
+  CHECK(rig.b.state() == State::kInLine);
+  CHECK(rig.said.empty());
+}
+
 TEST_CASE("behaviour in line: behind a still bystander who hides the line, steps aside and looks past them",
           "[behavior][bystander]") {
   // Three in line and, 0.7 m behind the third and 0.45 m off the axis on the far side, a
@@ -641,6 +675,7 @@ TEST_CASE("behaviour in line: behind a still bystander who hides the line, steps
     INFO("paper_mode " << paper << ", side bystander " << k.side_bystander);
     BehaviorConfig cfg = mode(paper);
     cfg.stall_s = 5.0;
+    cfg.peek_stall_s = 5.0;
     cfg.answer_wait_s = 4.0;
     Rig rig(cfg, {0.0, -1.5, kPi / 2});
     rig.people = straight_line(3, 0.8);

@@ -94,6 +94,7 @@ struct Options {
   bool lockstep = true;
   double band_tolerance_m = 0.05;   // spacing counts as inside the band within this margin
   double band_min_fraction = 0.95;  // of the waiting time, spacing inside the band (issue 6)
+  bool print_spacing = false;       // every judged spacing sample to stderr
   lineup::line::PersonalSpace personal_space;  // the simulator steps only when the host's components are idle  // the hosts' log level (failed trials keep host.log)
 };
 
@@ -178,6 +179,9 @@ void judge_spacing(const Options& opt, const msg::GroundTruth& g, int idx, doubl
     if (w.sim_s - w.ahead_moved_s < kReactionS) return;
     w.waiting_s += dt_s;
     if (inside) w.in_band_s += dt_s;
+    if (opt.print_spacing)
+      std::fprintf(stderr, "spacing t %.1f s: %.3f m, band %.3f..%.3f m, %s\n", w.sim_s, d, band.closest_m,
+                   band.farthest_m, inside ? "in" : "OUT");
     return;
   }
 }
@@ -437,6 +441,8 @@ int main(int argc, char** argv) {
   app.add_option("--band-min-fraction", opt.band_min_fraction,
                  "fraction of the waiting time the spacing must be inside the closest..farthest band")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--print-spacing", opt.print_spacing,
+               "print every judged spacing sample (time, distance to the one in front, band) to stderr");
   CLI11_PARSE(app, argc, argv);
   try {
     opt.personal_space = lineup::line::load_personal_space(personal_space_file);

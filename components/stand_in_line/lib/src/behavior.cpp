@@ -75,6 +75,7 @@ void BehaviorConfig::validate() const {
   need(join_fraction >= 0.0 && join_fraction <= 1.0, "join_fraction", "must be in [0, 1]");
   need(max_search_m > 1.0, "max_search_m", "must exceed 1");
   need(robot_radius_m > 0.05 && robot_radius_m < 1.0, "robot_radius_m", "must be in (0.05, 1)");
+  need(peek_stall_s >= stall_s, "peek_stall_s", "must be at least stall_s");
 }
 
 Behavior::Behavior(BehaviorConfig config, PersonalSpace ps)
@@ -179,6 +180,7 @@ void Behavior::on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad,
     }
     if (!best) {
       Track t;
+      t.id = next_track_id_++;
       t.person = {{p.x_m, p.y_m, theta}, s.orientation_confidence, 0};
       t.first_seen_s = t.last_seen_s = t.last_moved_s = stamp_s;
       t.moved_from = p;
@@ -616,8 +618,24 @@ bool Behavior::look_step(double now_s, const Pose2& X_MR, double head_pan_rad, b
   return true;
 }
 
+bool Behavior::front_moved_since_peek() const {
+  if (peek_front_id_ == 0) return false;  // not tracked by the camera: the peek runs its course
+  for (const Track& t : tracks_) {
+    if (t.id == peek_front_id_) return norm(position(t.person.pose) - peek_front_track_M_) > 0.3;
+  }
+  return true;  // gone from where the camera saw them
+}
+
 Command Behavior::peek_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command c) {
   c.drive = true;
+  if ((peek_ == Peek::kOut || peek_ == Peek::kLook) && front_moved_since_peek()) {
+    // They moved up while the robot looked past them (seed 9411: 20 s out of its place while the
+    // line moved on, the spacing out of the band): back at once, the in-line step follows them.
+    peek_ = Peek::kBack;
+    phase_ = Phase::kDrive;
+    peek_saw_left_ = false;
+    peek_broken_off_ = true;
+  }
   switch (peek_) {
     case Peek::kOut: {
       c.head_pan_rad = wrap_angle(heading(position(X_MR), position(pos_)) - X_MR.theta_rad);
@@ -636,11 +654,23 @@ Command Behavior::peek_step(double now_s, const Pose2& X_MR, double head_pan_rad
       return c;
     case Peek::kBack: {
       c.head_pan_rad = 0.0;
+      // Back the way it came: the place lies behind (it stepped out forward), so reverse into it
+      // rather than turn round twice (a unicycle turning 180 degrees and back costs ~10 s out of
+      // its place), unless the rear sonar sees something in the way.
+      const Vec2 b = to_body(X_MR, position(peek_from_));
+      const double rear_bearing = wrap_angle(std::atan2(b.y_m, b.x_m) - kPi);
+      if (norm(b) > cfg_.position_tolerance_m && norm(b) < 1.0 && b.x_m < 0.0 && std::abs(rear_bearing) < 0.35 &&
+          clearance_behind_m() > 0.15) {
+        c.v_mps = -std::min({0.1, cfg_.max_speed_mps, 0.6 * norm(b) + 0.02});
+        c.omega_radps = clamp_abs(1.5 * rear_bearing, cfg_.max_omega_radps);
+        return c;
+      }
       const Command d = drive_to(X_MR, peek_from_, true, c);
       if (d.drive) return d;
       peek_ = Peek::kNone;
-      detail_ = peek_saw_left_ ? "looked past the one in front: the line ahead has moved on"
-                               : "looked past the one in front: the line ahead is still there";
+      detail_ = peek_broken_off_ ? "the one in front moved while the robot looked past them: back in line"
+                : peek_saw_left_ ? "looked past the one in front: the line ahead has moved on"
+                                 : "looked past the one in front: the line ahead is still there";
       c.v_mps = c.omega_radps = 0.0;
       return c;
     }
@@ -734,7 +764,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
     // front, who stays still: step aside and look past them, as a person would lean out (seed
     // 7201: behind a bystander, the line ahead was served and gone out of sight).
     if (!line_left_them && !ahead && hides(position(X_MR), f_M, position(pos_)) && beyond_head(f_to_pos) && !asked_s_ &&
-        now_s - *front_still_since_s_ > cfg_.stall_s && (!last_peek_s_ || now_s - *last_peek_s_ > cfg_.peek_interval_s)) {
+        now_s - *front_still_since_s_ > cfg_.peek_stall_s && (!last_peek_s_ || now_s - *last_peek_s_ > cfg_.peek_interval_s)) {
       const double b_front = heading(position(X_MR), f_M), b_pos = heading(position(X_MR), position(pos_));
       const double side = wrap_angle(b_pos - b_front) >= 0.0 ? 1.0 : -1.0;
       const Vec2 to = position(X_MR) + cfg_.peek_aside_m * unit(b_front + side * 0.5 * kPi);
@@ -742,6 +772,17 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
       peek_from_ = X_MR;
       peek_to_ = {to.x_m, to.y_m, 0.0};
       peek_front_ = front_pose;
+      peek_front_id_ = 0;
+      peek_broken_off_ = false;
+      double nearest_m = 0.6;
+      for (const Track& t : tracks_) {
+        const double d = norm(position(t.person.pose) - f_M);
+        if (usable(t) && d < nearest_m) {
+          nearest_m = d;
+          peek_front_id_ = t.id;
+          peek_front_track_M_ = position(t.person.pose);
+        }
+      }
       last_peek_s_ = now_s;
       detail_ = "the one in front stays and hides the line ahead: stepping aside to look past them";
       c.v_mps = c.omega_radps = 0.0;

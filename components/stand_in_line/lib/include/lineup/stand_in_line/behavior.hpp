@@ -88,6 +88,9 @@ struct BehaviorConfig {
   double front_reaction_s = 3.0;
   // When the one in front stays still for stall_s and hides the point of service and the line
   // ahead, step this far aside and look past them (again at most every peek_interval_s).
+  // Looking past them only after peek_stall_s: a service may take long, and every step aside
+  // takes the robot out of its place for ~15 s.
+  double peek_stall_s = 25.0;
   double peek_aside_m = 0.5;
   double peek_interval_s = 60.0;
   // Throws std::invalid_argument naming the field.
@@ -119,6 +122,7 @@ struct Command {
 
 // A tracked person in the map frame (what the robot remembers of the line).
 struct Track {
+  std::uint32_t id = 0;  // this behaviour's own numbering, from 1
   Person person;
   double first_seen_s = 0.0;
   double last_seen_s = 0.0;
@@ -259,6 +263,12 @@ class Behavior {
   Pose2 peek_from_;
   Pose2 peek_to_;
   Pose2 peek_front_;  // the one in front when the robot stepped aside
+  std::uint32_t peek_front_id_ = 0;  // ... and their track (0: none matched)
+  Vec2 peek_front_track_M_;          // ... where that track stood
+  bool peek_broken_off_ = false;     // the one in front moved meanwhile
+  std::uint32_t next_track_id_ = 1;
+  // Stepping aside: the one in front has moved (or gone) since; back into line at once.
+  bool front_moved_since_peek() const;
   std::optional<double> last_peek_s_;
   bool peek_saw_left_ = false;  // the last look past the one in front saw the line ahead gone
   bool moving_up_ = false;
