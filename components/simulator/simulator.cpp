@@ -671,7 +671,7 @@ class Simulator final : public lineup::Component {
     cup_pub_.publish(m);
   }
 
-  // The cup-holder camera looking into the holder (render_cup_holder: ~1 ms at 160x120, so it is
+  // The cup-holder camera looking into the holder (~1 ms at 160x120 ray cast, ~0.2 ms from the kept shading, so it is
   // rendered inline). The frame index seeds the noise and the flicker: the same run gives the
   // same images whoever listens.
   void publish_cup_image(Nanos now, bool cup) {
@@ -680,7 +680,7 @@ class Simulator final : public lineup::Component {
     render::CupHolderCameraConfig c = cup_camera_;
     render::cup_lighting(cup_lighting_, static_cast<double>(now.count()) * 1e-9, frame, world_->scenario().seed, c.gain,
                          c.offset_grey);
-    const render::Image8 img = render::render_cup_holder(cup, frame ^ (world_->scenario().seed << 32), c);
+    const render::Image8 img = cup_renderer_.render(cup, frame ^ (world_->scenario().seed << 32), c);
     auto loan = cup_image_pub_.loan();
     if (!loan) {
       if (cup_no_loan_++ == 0) ctx_->log().warn("sim/cup/image: no loan (pool exhausted), frame dropped");
@@ -751,6 +751,7 @@ class Simulator final : public lineup::Component {
   std::uint64_t cup_image_every_ = 0;  // steps per image; 0 = off
   std::uint64_t cup_image_seq_ = 0, cup_no_loan_ = 0;
   render::CupHolderCameraConfig cup_camera_;
+  render::CupHolderRenderer cup_renderer_;  // the holder's shading kept between frames
   render::CupLighting cup_lighting_;
   lineup::Publisher<msg::MonoImage> cup_image_pub_;
   // Lockstep and trace

@@ -99,3 +99,28 @@ TEST_CASE("a brighter frame of the same holder is brighter by the gain", "[cup]"
   const double n = static_cast<double>(base.data.size());
   CHECK(sl / n == Approx(1.2 * sb / n + 3.0).margin(1.0));
 }
+
+TEST_CASE("the cup-holder renderer's kept shading gives the same images, bit for bit", "[cup]") {
+  // Frame after frame, as the simulator renders them: lighting and noise change every frame, the
+  // cup comes and goes, and the geometry changes once (a cup standing elsewhere in the hole).
+  lr::CupHolderRenderer renderer;
+  lr::CupHolderCameraConfig c;
+  int frames = 0;
+  for (int k = 0; k < 12; ++k) {
+    const bool cup = (k / 3) % 2 == 1;
+    c.gain = 0.8 + 0.05 * k;
+    c.offset_grey = -4.0 + k;
+    c.noise_sigma = k == 5 ? 0.0 : 2.0;
+    if (k == 8) c.cup_offset_x_m = 0.004;
+    const auto seed = static_cast<std::uint64_t>(1000 + k);
+    const lr::Image8 kept = renderer.render(cup, seed, c);
+    const lr::Image8 fresh = lr::render_cup_holder(cup, seed, c);
+    INFO("frame " << k << ", cup " << cup);
+    REQUIRE(kept.width == fresh.width);
+    CHECK(kept.data == fresh.data);
+    ++frames;
+  }
+  CHECK(frames == 12);
+  c.cup_radius_m = 1.0;  // bad config: refused as by the free function
+  CHECK_THROWS_WITH(renderer.render(true, 1, c), Catch::Contains("cup_radius_m"));
+}

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "geometry.hpp"
 #include "noise.hpp"
@@ -63,11 +64,12 @@ void cup_lighting(const CupLighting& l, double time_s, std::uint64_t frame, std:
   offset_grey = l.offset_amplitude_grey * (2.0 * u2 - 1.0);
 }
 
-Image8 render_cup_holder(bool cup_present, std::uint64_t seed, const CupHolderCameraConfig& cfg) {
+namespace {
+
+// The shaded grey of every pixel before the frame's lighting and noise: 235 x albedo x shade.
+std::vector<float> shade_cup_holder(bool cup_present, const CupHolderCameraConfig& cfg) {
   using namespace detail;
-  cfg.validate();
-  Image8 img;
-  img.resize(cfg.width_px, cfg.height_px);
+  std::vector<float> out(static_cast<std::size_t>(cfg.width_px) * static_cast<std::size_t>(cfg.height_px));
   const double cx = 0.5 * (cfg.width_px - 1);
   const double cy = 0.5 * (cfg.height_px - 1);
   const double inv_f = 1.0 / cfg.focal_px;
@@ -77,11 +79,7 @@ Image8 render_cup_holder(bool cup_present, std::uint64_t seed, const CupHolderCa
   const VCylinder cup = VCylinder::circle(cfg.cup_offset_x_m, cfg.cup_offset_y_m, cfg.cup_radius_m,
                                           -depth, cfg.cup_top_m, BodyPart::kNone);
   const Vec3 light = normalized({0.3, 0.2, 1.0});
-  const float* gauss = gaussian_table();
-  const std::uint64_t stream = mix64(seed ^ 0xc0ffee00c0ffee00ull);
   const std::uint32_t tex = cfg.texture_seed;
-  const auto gain = static_cast<float>(cfg.gain);
-  const auto offset = static_cast<float>(cfg.offset_grey);
 
   for (int v = 0; v < cfg.height_px; ++v) {
     for (int u = 0; u < cfg.width_px; ++u) {
@@ -159,15 +157,57 @@ Image8 render_cup_holder(bool cup_present, std::uint64_t seed, const CupHolderCa
       }
       const double k = dot(n, light);
       const float shade = static_cast<float>(0.45 + 0.55 * (k > 0.0 ? k : 0.0)) * light_scale;
-      float grey = 235.0f * clamp01(albedo) * shade * gain + offset;
-      if (cfg.noise_sigma > 0.0) {
-        grey += static_cast<float>(cfg.noise_sigma) *
-                pixel_gaussian(gauss, stream, static_cast<std::uint32_t>(v * cfg.width_px + u));
-      }
+      out[static_cast<std::size_t>(v) * static_cast<std::size_t>(cfg.width_px) + static_cast<std::size_t>(u)] =
+          235.0f * clamp01(albedo) * shade;
+    }
+  }
+  return out;
+}
+
+// The frame: the shaded grey under this frame's gain and offset, plus the noise.
+Image8 expose(const std::vector<float>& shaded, std::uint64_t seed, const CupHolderCameraConfig& cfg) {
+  using namespace detail;
+  Image8 img;
+  img.resize(cfg.width_px, cfg.height_px);
+  const float* gauss = gaussian_table();
+  const std::uint64_t stream = mix64(seed ^ 0xc0ffee00c0ffee00ull);
+  const auto gain = static_cast<float>(cfg.gain);
+  const auto offset = static_cast<float>(cfg.offset_grey);
+  for (int v = 0; v < cfg.height_px; ++v) {
+    for (int u = 0; u < cfg.width_px; ++u) {
+      const auto i = static_cast<std::uint32_t>(v * cfg.width_px + u);
+      float grey = shaded[i] * gain + offset;
+      if (cfg.noise_sigma > 0.0) grey += static_cast<float>(cfg.noise_sigma) * pixel_gaussian(gauss, stream, i);
       img.at(u, v) = to_grey(grey);
     }
   }
   return img;
+}
+
+// Everything but the frame's lighting and noise.
+bool same_scene(const CupHolderCameraConfig& a, const CupHolderCameraConfig& b) {
+  return a.width_px == b.width_px && a.height_px == b.height_px && a.focal_px == b.focal_px &&
+         a.camera_height_m == b.camera_height_m && a.hole_radius_m == b.hole_radius_m &&
+         a.hole_depth_m == b.hole_depth_m && a.rim_width_m == b.rim_width_m && a.cup_radius_m == b.cup_radius_m &&
+         a.cup_top_m == b.cup_top_m && a.cup_offset_x_m == b.cup_offset_x_m &&
+         a.cup_offset_y_m == b.cup_offset_y_m && a.texture_seed == b.texture_seed;
+}
+
+}  // namespace
+
+Image8 render_cup_holder(bool cup_present, std::uint64_t seed, const CupHolderCameraConfig& cfg) {
+  cfg.validate();
+  return expose(shade_cup_holder(cup_present, cfg), seed, cfg);
+}
+
+Image8 CupHolderRenderer::render(bool cup_present, std::uint64_t seed, const CupHolderCameraConfig& cfg) {
+  cfg.validate();
+  Cached& c = cached_[cup_present ? 1 : 0];
+  if (c.shaded.empty() || !same_scene(c.scene, cfg)) {
+    c.shaded = shade_cup_holder(cup_present, cfg);
+    c.scene = cfg;
+  }
+  return expose(c.shaded, seed, cfg);
 }
 
 }  // namespace lineup::sim::render

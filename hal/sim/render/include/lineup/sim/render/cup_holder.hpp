@@ -8,6 +8,7 @@
 // optical axis points down (-z), its image x along the deck's +x.
 
 #include <cstdint>
+#include <vector>
 
 #include "lineup/sim/render/image.hpp"
 
@@ -55,5 +56,20 @@ void cup_lighting(const CupLighting& lighting, double time_s, std::uint64_t fram
 // Renders one frame. `seed` drives only the image noise: the same seed gives the same image.
 Image8 render_cup_holder(bool cup_present, std::uint64_t seed,
                          const CupHolderCameraConfig& config = {});
+
+// The same images, bit for bit, for a camera that renders one frame after another: the holder's
+// shading (ray cast, textured) is kept for each cup state while the scene's geometry stays the
+// same, and each frame applies only its lighting (gain, offset) and noise (~5x less work).
+class CupHolderRenderer {
+ public:
+  Image8 render(bool cup_present, std::uint64_t seed, const CupHolderCameraConfig& config);
+
+ private:
+  struct Cached {
+    CupHolderCameraConfig scene;
+    std::vector<float> shaded;
+  };
+  Cached cached_[2];  // without, with the cup
+};
 
 }  // namespace lineup::sim::render
