@@ -37,7 +37,7 @@ components:
   - name: stereo                           # sim/camera/stereo -> camera/stereo
     library: stereo_camera
     # On demand: pairs only while someone needs them (stand_in_line: every pair while it finds the
-    # end of the line, joins and waits in line; navigator: people_rate_hz, 1 Hz, while it drives).
+    # end of the line, joins and waits in line; navigator: people_rate_hz, 0.5 Hz, while it drives).
     # The simulator then renders only those: the rendered pair and its disparity are most of a
     # simulated run's CPU.
     parameters: {backend: sim, on_demand: true}

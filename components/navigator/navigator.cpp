@@ -13,7 +13,7 @@
 // | people/detections | in  | msg::People          | sensor  | camera rate            | robot frame; personal-space costs |
 // | nav/cmd_vel       | out | msg::VelocityCommand | command | control_rate_hz (10)   | while a goal runs, one zero after; source NAVIGATOR |
 // | nav/status        | out | msg::NavStatus       | state   | on change, status_rate_hz (2) while active | distance remaining (m), eta (s), reason |
-// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz                   | people_rate_hz (1) while a goal runs, else 0 |
+// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz                   | people_rate_hz (0.5) while a goal runs, else 0 |
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -93,7 +93,7 @@ class NavigatorComponent final : public lineup::Component {
     use_sonar_ = p.get<bool>("use_sonar", true, "sonar echoes become obstacles");
     use_laser_ = p.get<bool>("use_laser", true, "laser returns become obstacles");
     const double status_hz = p.get_in_range<double>("status_rate_hz", 2.0, 0.1, 50.0, "nav/status rate while active, Hz");
-    people_rate_hz_ = p.get_in_range<double>("people_rate_hz", 1.0, 0.0, 1000.0,
+    people_rate_hz_ = p.get_in_range<double>("people_rate_hz", 0.5, 0.0, 1000.0,
                                              "stereo pairs asked for while driving (camera/stereo/demand: personal-space costs), Hz");
     try {
       nav_ = std::make_unique<nav::Navigator>(lineup::map::load_map(map_file), cfg);
@@ -349,7 +349,7 @@ class NavigatorComponent final : public lineup::Component {
   lineup::Subscription goal_sub_, pose_sub_, odom_sub_, sonar_sub_, laser_sub_, bump_sub_, people_sub_;
   lineup::Timer control_timer_, status_timer_, demand_timer_;
   lineup::Publisher<msg::CameraDemand> demand_pub_;
-  double people_rate_hz_ = 1.0;
+  double people_rate_hz_ = 0.5;
   std::uint64_t demand_seq_ = 0;
 };
 
