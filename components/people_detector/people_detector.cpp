@@ -262,6 +262,23 @@ class PeopleDetector final : public lineup::Component {
     return nearest->angles;
   }
 
+  // At debug level, every frame: who was found and which clusters the person checks turned
+  // down, and why (level frame: x right, z forward of the camera).
+  void log_frame(const pd::DetectionResult& res, std::size_t found, const pd::HeadAngles& head) {
+    std::string people, rejected;
+    for (const auto& d : res.people) {
+      people += fmt::format(" (x {:.2f}, z {:.2f}, top {:.2f} m, {:.0f} deg)", d.x_m, d.z_m, d.height_m,
+                            d.orientation_rad * 180.0 / 3.14159265358979323846);
+    }
+    for (const auto& r : res.rejected) {
+      rejected += fmt::format(" {} (x {:.2f}, z {:.2f}, top {:.2f} m, {} cells)", pd::to_string(r.reason), r.x_m,
+                              r.z_m, r.top_m, r.cells);
+    }
+    ctx_->log().debug("frame seq {} (pan {:.2f}, tilt {:.2f} rad): {} found:{}; {} clusters; rejected:{}", work_.seq,
+                      head.pan_rad, head.tilt_rad, found, people.empty() ? " none" : people, res.clusters,
+                      rejected.empty() ? " none" : rejected);
+  }
+
   void process() {
     if (!active_ || !has_pending_) return;
     std::swap(work_, pending_);
@@ -309,6 +326,7 @@ class PeopleDetector final : public lineup::Component {
       people.push_back(pdm);
       positions.push_back(o.r.position);
     }
+    if (ctx_->log().should_log(spdlog::level::debug)) log_frame(res, outs.size(), head);
     take_out_robot_motion(work_.stamp_ns);
     const auto ids = tracker_->update(positions);
     for (std::size_t i = 0; i < people.size(); ++i) people[i].id(ids[i]);

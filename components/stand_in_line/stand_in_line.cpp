@@ -341,6 +341,7 @@ class StandInLine final : public lineup::Component {
     if (wanted_camera_rate_hz() != demanded_hz_) publish_demand();  // at once: a look needs its frames
     if (behavior_->state() != last_state_ || behavior_->detail() != last_detail_) {
       ctx_->log().info("{}: {}", line::to_string(behavior_->state()), behavior_->detail());
+      log_view(now, *X);
       last_state_ = behavior_->state();
       last_detail_ = behavior_->detail();
       publish_status();
@@ -369,6 +370,24 @@ class StandInLine final : public lineup::Component {
     last_pan_s_ = now;
   }
 
+  // At debug level, with every state or detail change: what the robot believes (the tracks and
+  // the line it ordered), to tell a trial's failure from the trace.
+  void log_view(double now_s, const line::Pose2& X_MR) {
+    if (!ctx_->log().should_log(spdlog::level::debug)) return;
+    std::string tracks;
+    for (const line::Track& t : behavior_->tracks()) {
+      tracks += fmt::format(" #{} ({:.2f}, {:.2f}, {:.0f} deg) hits {} seen {:.1f} s ago{}{};", t.id,
+                            t.person.pose.x_m, t.person.pose.y_m, t.person.pose.theta_rad * 180.0 / line::kPi, t.hits,
+                            now_s - t.last_seen_s, t.bystander ? " bystander" : "", t.off_line ? " off the line" : "");
+    }
+    std::string members;
+    for (const line::Person& m : behavior_->line().members) {
+      members += fmt::format(" ({:.2f}, {:.2f}, {:.0f} deg)", m.pose.x_m, m.pose.y_m, m.pose.theta_rad * 180.0 / line::kPi);
+    }
+    ctx_->log().debug("robot ({:.2f}, {:.2f}, {:.0f} deg); tracks:{}; line:{}", X_MR.x_m, X_MR.y_m,
+                      X_MR.theta_rad * 180.0 / line::kPi, tracks.empty() ? " none" : tracks,
+                      members.empty() ? " none" : members);
+  }
   void say(const std::string& text) {
     msg::SpeechRequest m;
     lineup::stamp(m.header(), ctx_->now(), speech_seq_, "base");
