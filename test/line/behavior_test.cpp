@@ -393,6 +393,24 @@ TEST_CASE("behaviour: a bystander on the way from the observation point: goes ro
 // the laser's fan (30 degrees) does not reach: only the sonar ring sees their legs. Their
 // shoulders and arms reach 0.23 m beyond the legs' centres, so while moving into place the
 // sonar's echoes keep the robot off as far as the laser's do.
+TEST_CASE("behaviour: a bystander just beyond the spot, on the far side of the line: the robot still enters",
+          "[behavior][bystander]") {
+  // Seed 9532 of the trials: three in line, a bystander 0.8 m behind the last along the axis and
+  // 0.52 m off it on the far side, facing away across it. The spot behind the last lies 0.5 m from
+  // them; the robot, entering from its side, stopped 0.17 m short of the spot (their body's disc)
+  // and stood there for good, still JOINING.
+  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+  rig.people = {{{0.0, 0.0, 0.0}, 1}, {{-0.83, 0.0, 0.0}, 2}, {{-1.48, 0.0, 0.0}, 3}};
+  const TruePerson bystander{{-2.28, 0.52, 1.34}, 9};  // facing away from the line, as in the trial
+  rig.people.push_back(bystander);
+  rig.ranges = [](const Rig& r) { return legs_all_round(r.robot, r.people); };
+  rig.b.start(kPos, 0.0);
+  const WayIn w = run_into_line(rig, bystander.pose, 200.0);
+  CHECK(rig.b.line().members.size() == 3);
+  CHECK(rig.robot.x_m == Approx(-2.33).margin(0.2));
+  CHECK(w.nearest_m > kContactM);
+}
+
 TEST_CASE("behaviour: someone unseen beside the way: the sonar keeps the robot off their body",
           "[behavior][bystander]") {
   for (const double y : {-1.95, -1.05}) {

@@ -246,11 +246,47 @@ bool Behavior::spot_taken(const Pose2& spot) const {
       view_.members.empty() ? std::nullopt : std::optional<Vec2>(position(view_.members.back().pose));
   for (const Track& t : tracks_) {
     if (!usable(t)) continue;
+    // Seen off the line when the spot was chosen, and still since: they stood there then (the
+    // spot was planned round them); only someone who came is a late joiner (seed 9532: a
+    // bystander beside the spot made the robot look again, and plan the same, for good).
+    if (t.off_line && t.last_moved_s <= planned_s_) continue;
     const Vec2 p = position(t.person.pose);
     if (last && norm(p - *last) < 0.3) continue;
     if (norm(p - s) < std::max(0.45, ps_.radius_m(0.0) - 0.1)) return true;
   }
   return false;
+}
+
+std::optional<Pose2> Behavior::clear_join(const JoinPlan& plan, const Person& last, double dir) const {
+  // The robot's body at the spot must keep off everyone tracked who is not in the line (their
+  // body and arms, kTrackedBodyRadiusM, and 0.1 m), or it stops short of the spot and stands
+  // there. Else: the point nearest the spot, within the band behind the last person (its middle
+  // 60 %) and at most 45 degrees off the line's direction, that keeps clear; none: the spot.
+  const double keep_m = cfg_.robot_radius_m + kTrackedBodyRadiusM + 0.1;
+  std::vector<Vec2> others;
+  for (const Track& t : tracks_) {
+    if (usable(t) && !is_member(position(t.person.pose))) others.push_back(position(t.person.pose));
+  }
+  auto clear = [&](const Vec2& q) {
+    return std::all_of(others.begin(), others.end(), [&](const Vec2& o) { return norm(q - o) >= keep_m; });
+  };
+  if (clear(position(plan.pose))) return plan.pose;
+  const Vec2 l = position(last.pose);
+  std::optional<Pose2> best;
+  double best_m = kInf;
+  for (int i = 0; i <= 6; ++i) {
+    const double d = plan.spacing.at(0.2 + 0.6 * i / 6.0);
+    for (int k = -9; k <= 9; ++k) {
+      const double a = dir + k * (kPi / 36.0);  // 5-degree steps
+      const Vec2 q = l + d * unit(a);
+      const double off_m = norm(q - position(plan.pose));
+      if (off_m < best_m && clear(q)) {
+        best_m = off_m;
+        best = Pose2{q.x_m, q.y_m, heading(q, l)};
+      }
+    }
+  }
+  return best ? best : std::optional<Pose2>(plan.pose);
 }
 
 void Behavior::evaluate(double now_s, const Pose2& X_MR) {
@@ -333,8 +369,16 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
     const JoinPlan j = join_behind(ps_, last, dir, cfg_.join_fraction);
     join = j.pose;
     why = "joining behind the last of " + std::to_string(ordered.members.size());
+    if (!cfg_.paper_mode) {
+      const std::optional<Pose2> clear = clear_join(j, last, dir);
+      if (clear && norm(position(*clear) - position(join)) > 0.01) {
+        join = *clear;
+        why += ", beside someone standing by the spot";
+      }
+    }
   }
   view_.join_pose = join;
+  planned_s_ = now_s;
   people_ahead_ = static_cast<int>(ordered.members.size());
   const bool same_plan = planned && norm(position(*planned) - position(join)) < 0.3;
   if (planned && !same_plan && state_ == State::kJoining) ++replans_;

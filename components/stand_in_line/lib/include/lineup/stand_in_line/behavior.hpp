@@ -182,6 +182,9 @@ class Behavior {
   bool is_member(const Vec2& p_M) const;
   bool in_view(const Vec2& p_M, const Pose2& X_MR, double pan_rad) const;
   bool spot_taken(const Pose2& spot) const;
+  // Beyond the paper: the join pose moved, within the band behind `last`, off the body of anyone
+  // tracked who is not in the line (the spot itself when it is clear, or nothing is).
+  std::optional<Pose2> clear_join(const JoinPlan& plan, const Person& last, double dir) const;
   Command drive_to(const Pose2& X_MR, const Pose2& goal, bool final_heading, Command c) const;
   // sonar_as_legs: a sonar echo stands for a body as wide round it as a laser echo does (else
   // half as wide: the sonar's echoes sit on its beams' axes).
@@ -234,6 +237,7 @@ class Behavior {
   bool look_at_end_ = false;      // the current look is at where the next person would stand
   bool was_look_at_end_ = false;  // the look just evaluated was
   bool committed_ = false;  // the final look before entering was done
+  double planned_s_ = -1e9;  // when the current join pose was chosen
   std::vector<Track> tracks_;
   LineView view_;
   RangePoints ranges_;
