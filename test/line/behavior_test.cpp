@@ -526,6 +526,33 @@ TEST_CASE("behaviour in line: moves up when the gap opens, backs off when crowde
   CHECK(rig.b.state() == State::kInLine);
 }
 
+TEST_CASE("behaviour in line: moving up with nobody ahead, the sonar keeps the robot off someone beside the way",
+          "[behavior][bystander]") {
+  // Seed 9614 of the trials: in line with nobody in the laser's corridor ahead, the robot moved up
+  // toward the point of service and touched someone standing beside its way, too near for the
+  // camera and outside the laser's fan: only the sonar saw them, and it counted their echoes as
+  // half as wide as a body.
+  Rig rig = beside_line(mode(false), 1);
+  const TruePerson unseen{{-0.35, 0.55, 0.0}, 9};  // never seen by the camera
+  rig.ranges = [unseen](const Rig& r) {
+    std::vector<TruePerson> all = r.people;
+    all.push_back(unseen);
+    return legs_all_round(r.robot, all);
+  };
+  REQUIRE(rig.run_until_state(State::kInLine, 120.0));
+  rig.run_until([] { return false; }, 2.0);
+  rig.people.clear();  // the one in front is served and goes
+  double nearest = 10.0;
+  rig.run_until(
+      [&] {
+        nearest = std::min(nearest, norm(position(rig.robot) - position(unseen.pose)));
+        return false;
+      },
+      30.0);
+  INFO("nearest " << nearest << " m");
+  CHECK(nearest > kContactM);
+}
+
 TEST_CASE("behaviour in line: the counter's smooth laser profile ends the line (AT_HEAD)", "[behavior][counter]") {
   Rig rig = beside_line(mode(false), 1);
   rig.ranges = [](const Rig& r) {

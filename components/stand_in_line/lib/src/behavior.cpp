@@ -597,11 +597,12 @@ Command Behavior::drive_to(const Pose2& X_MR, const Pose2& goal, bool final_head
       c.v_mps = 0.0;
     } else {
       c.v_mps = std::min({cfg_.max_speed_mps, 0.6 * dist + 0.02, std::sqrt(2.0 * cfg_.accel_mps2 * dist)});
-      // Beyond the paper: while moving into place, sonar echoes stand for bodies as wide as laser
-      // echoes do (a bystander off the laser's fan, seen by the sonar only, was touched in
-      // passing: seed 9405).
-      const bool sonar_as_legs =
-          !cfg_.paper_mode && (state_ == State::kSearching || state_ == State::kJoining);
+      // Beyond the paper: while moving into place, and in line when it drives on with nobody in
+      // the laser's corridor ahead (or steps aside to look past the one in front), sonar echoes
+      // stand for bodies as wide as laser echoes do (someone off the laser's fan, seen by the
+      // sonar only, was touched in passing: seeds 9405, 9614).
+      const bool sonar_as_legs = !cfg_.paper_mode && (state_ == State::kSearching || state_ == State::kJoining ||
+                                                      state_ == State::kInLine);
       if (clearance_ahead_m(X_MR, dist, sonar_as_legs) < cfg_.stop_clearance_m ||
           (!cfg_.paper_mode && tracked_clearance_ahead_m(X_MR, dist) < kTrackedStopM)) {
         c.v_mps = 0.0;
