@@ -665,3 +665,49 @@ TEST_CASE("turned-down clusters are reported with the check that failed", "[peop
     CHECK(r.reason != pd::Rejection::kNotFinite);
   }
 }
+
+// Trial seed 9507 (varied bodies): a broad person (girth 1.0: shoulders 0.52 m, chest 0.34 m
+// deep, head radius 0.105 m) seen from the side at 1.3-1.6 m, the camera tilted up, was mostly
+// turned down as neck_wide_for_chest with the top at the shoulder: the arm split off, the body's
+// top rows were the inner shoulder only, and the neck's middle lay 2 cm beyond them, so the head
+// was not joined. head_join_overhang_m lets it lie up to 4 cm beyond.
+TEST_CASE("a broad person seen from the side near the camera: the head joins when the arm split off",
+          "[people_detection]") {
+  Fixture fx;
+  const double up = -8.0 * kPi / 180.0;
+  pd::DetectorConfig before;
+  before.head_join_overhang_m = 0.0;
+  pd::PeopleDetector old_detector(before);
+  int found = 0, found_before = 0, n = 0;
+  for (const double theta : {kPi / 2, -kPi / 2, kPi / 2 + 0.4, -kPi / 2 - 0.4}) {
+    for (const double y : {-0.3, 0.0, 0.3}) {
+      for (const double x : {1.3, 1.45, 1.6}) {
+        Person p = lr::test::person(1, x, y, theta, 90 + n);
+        p.body.height_m = 1.75;
+        p.body.shoulder_width_m = 0.52;
+        p.body.chest_depth_m = 0.34;
+        p.body.head_radius_m = 0.105;
+        p.body.head_forward_m = 0.25 * p.body.head_radius_m + 0.01;
+        p.body.neck_radius_m = 0.55 * p.body.head_radius_m;
+        p.body.neck_length_m = 0.06 * p.body.height_m;
+        p.body.leg_radius_m = 0.08;
+        p.body.leg_separation_m = 0.45 * p.body.shoulder_width_m;
+        p.body.arm_radius_m = 0.05;
+        const auto res = fx.run({p}, 90 + n, up);
+        check_finite(res);
+        const Truth t = truth_of(p, fx.frame, up);
+        const pd::Detection* d = match(res, t);
+        if (d != nullptr) {
+          ++found;
+          CHECK(d->height_m == Approx(1.75).margin(0.06));
+        }
+        found_before += match(fx.detect_frame(old_detector, up), t) != nullptr ? 1 : 0;
+        ++n;
+      }
+    }
+  }
+  std::printf("[detect] broad side views at 1.3-1.6 m, tilted up: %d of %d found (%d without the overhang)\n", found, n,
+              found_before);
+  CHECK(found >= n - 1);             // measured 36 of 36
+  CHECK(found >= found_before + 1);  // measured 35 of 36 without
+}

@@ -394,6 +394,8 @@ void DetectorConfig::validate() const {
           "head_join_gap_m", "0..0.5 m");
   require(std::isfinite(head_join_depth_m) && head_join_depth_m >= 0.0 && head_join_depth_m <= 1.0,
           "head_join_depth_m", "0..1 m");
+  require(std::isfinite(head_join_overhang_m) && head_join_overhang_m >= 0.0 && head_join_overhang_m <= 0.2,
+          "head_join_overhang_m", "0..0.2 m");
   require(std::isfinite(min_person_top_m) && std::isfinite(max_person_top_m) &&
               max_person_top_m > min_person_top_m,
           "max_person_top_m", "> min_person_top_m");
@@ -925,8 +927,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   // the camera than the neck and the head, so the head and neck make a cluster of their own,
   // too small to be kept. A cluster of at least head_min_cells whose lowest row lies within
   // head_join_gap_m of the top row of a body (at least min_body_cells), above the top row's
-  // extent and within head_join_depth_m of its depth, is joined to it; min_cluster_cells is
-  // then judged on the joined cluster.
+  // extent (head_join_overhang_m beyond it at most) and within head_join_depth_m of its depth,
+  // is joined to it; min_cluster_cells is then judged on the joined cluster.
   if (c.head_min_cells < c.min_body_cells) {
     struct Blob {
       int root = -1;
@@ -979,6 +981,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
         }
       });
       const int gap_rows = static_cast<int>(std::lround(c.head_join_gap_m / cell));
+      const int overhang = static_cast<int>(std::lround(c.head_join_overhang_m / cell));
       for (Blob& h : blobs) {
         if (h.big) continue;
         const double h_depth = h.end_depth / std::max(1, h.end_count);
@@ -988,7 +991,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
         for (std::size_t bi = 0; bi < blobs.size(); ++bi) {
           const Blob& b = blobs[bi];
           if (!b.big || h.hi_ih <= b.hi_ih || std::abs(h.lo_ih - b.hi_ih) > gap_rows) continue;
-          if (h_mid < b.end_lo_ix || h_mid > b.end_hi_ix) continue;
+          if (h_mid < b.end_lo_ix - overhang || h_mid > b.end_hi_ix + overhang) continue;
           const double dz = std::abs(h_depth - b.end_depth / std::max(1, b.end_count));
           if (dz <= best_dz) {
             best_dz = dz;

@@ -94,6 +94,8 @@ DetectorConfig detector_config_from(Parameters& p) {
                                              "head cluster's bottom within this of the body's top, m");
   c.head_join_depth_m = p.get_in_range<double>("head_join_depth_m", c.head_join_depth_m, 0.0, 1.0,
                                                "... and within this of its depth there, m");
+  c.head_join_overhang_m = p.get_in_range<double>("head_join_overhang_m", c.head_join_overhang_m, 0.0, 0.2,
+                                                  "... its middle at most this beyond the body's top extent, m");
   c.split_min_separation_m = p.get_in_range<double>(
       "split_min_separation_m", c.split_min_separation_m, 0.002, 2.0,
       "two head peaks of a cluster at least this far apart split it, m");

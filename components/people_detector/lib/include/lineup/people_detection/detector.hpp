@@ -104,6 +104,10 @@ struct DetectorConfig {
   int min_body_cells = 1000;
   double head_join_gap_m = 0.08;
   double head_join_depth_m = 0.35;
+  // The head's middle may lie this far beyond the body's top extent: with the arm split off, the
+  // top rows left are the inner shoulder only (a broad person seen from the side at 1.3 m: the
+  // neck 2 cm beyond them, the head lost).
+  double head_join_overhang_m = 0.04;
   // A cluster whose top profile (highest row per column) has two peaks above min_person_top_m
   // at least split_min_separation_m apart, with a dip of at least split_min_dip_m between
   // them (two heads: people touching side by side), is split at the dip.
