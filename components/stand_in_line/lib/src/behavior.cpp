@@ -265,7 +265,9 @@ std::optional<Pose2> Behavior::clear_join(const JoinPlan& plan, const Person& la
   const double keep_m = cfg_.robot_radius_m + kTrackedBodyRadiusM + 0.1;
   std::vector<Vec2> others;
   for (const Track& t : tracks_) {
-    if (usable(t) && !is_member(position(t.person.pose))) others.push_back(position(t.person.pose));
+    // Everyone seen lately, a bystander who was asked included (as tracked_clearance_ahead_m).
+    if (t.hits < 2 || t.last_seen_s < last_people_s_ - kTrackForgetS || is_member(position(t.person.pose))) continue;
+    others.push_back(position(t.person.pose));
   }
   auto clear = [&](const Vec2& q) {
     return std::all_of(others.begin(), others.end(), [&](const Vec2& o) { return norm(q - o) >= keep_m; });
