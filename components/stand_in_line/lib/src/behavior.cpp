@@ -12,7 +12,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kLegRadiusM = 0.07;    // the laser sees legs: their centre is this much further
 constexpr double kTrackGateM = 0.45;    // a detection this close to a track is that person
 constexpr double kMovedM = 0.2;         // a track that shifts this far has moved
-constexpr double kBackoffM = 0.4;        // backing off from an unseen blocker: this far
+// Backing off from an unseen blocker: this far (blocked, their centre is ~0.7 m away; the
+// detector finds 95 % of people from 1.2 m, a third at 1.0 m: seed 9723 backed off 0.4 m and saw
+// nothing).
+constexpr double kBackoffM = 0.6;
 constexpr double kLookDownLineM = 1.2;   // nobody at the point of service: look this far down the line
 constexpr double kTrackedBodyRadiusM = 0.36;  // a tracked person, for the way ahead: the widest
                                               // body (shoulders and arms, 0.33 m) and 3 cm of error
@@ -665,8 +668,16 @@ bool Behavior::look_step(double now_s, const Pose2& X_MR, double head_pan_rad, b
   return true;
 }
 
-bool Behavior::front_moved_since_peek() const {
-  if (peek_front_id_ == 0) return false;  // not tracked by the camera: the peek runs its course
+bool Behavior::front_moved_since_peek(const Pose2& X_MR) const {
+  // The sonar ring: no echo left where their legs were (0.35 m: the beams are 15 degrees apart).
+  // The camera hardly helps here: the one in front stands nearer than it finds people.
+  if (ranges_.sonar_valid) {
+    const bool echo = std::any_of(ranges_.sonar_R.begin(), ranges_.sonar_R.end(), [&](const Vec2& p) {
+      return norm(to_world(X_MR, p) - position(peek_front_)) < 0.35;
+    });
+    if (!echo) return true;
+  }
+  if (peek_front_id_ == 0) return false;  // not tracked by the camera
   for (const Track& t : tracks_) {
     if (t.id == peek_front_id_) return norm(position(t.person.pose) - peek_front_track_M_) > 0.3;
   }
@@ -675,7 +686,7 @@ bool Behavior::front_moved_since_peek() const {
 
 Command Behavior::peek_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command c) {
   c.drive = true;
-  if ((peek_ == Peek::kOut || peek_ == Peek::kLook) && front_moved_since_peek()) {
+  if ((peek_ == Peek::kOut || peek_ == Peek::kLook) && front_moved_since_peek(X_MR)) {
     // They moved up while the robot looked past them (seed 9411: 20 s out of its place while the
     // line moved on, the spacing out of the band): back at once, the in-line step follows them.
     peek_ = Peek::kBack;

@@ -62,7 +62,10 @@ struct BehaviorConfig {
   double stop_clearance_m = 0.18;   // stop driving forward when an obstacle is this close to the rim
   // Looking.
   double camera_fov_rad = 1.0;      // usable horizontal field of the detector (65 deg camera, margins)
-  double camera_min_range_m = 0.8;  // people are detected from here ...
+  // People are detected from here ... (NOTE: the detector with 64 disparities finds, tilted up 8
+  // degrees, 0 % at 0.9 m, 34 % at 1.0, 80 % at 1.1, 95 % at 1.2 and 99 % from 1.25 m; 1.2 here
+  // changed how the line is searched and ordered and is not validated yet, so 0.8 stays.)
+  double camera_min_range_m = 0.8;
   double camera_max_range_m = 3.8;  // ... to here
   double head_settle_s = 0.4;       // after the head stops, before detections count
   int look_frames = 3;              // people messages per look
@@ -271,8 +274,9 @@ class Behavior {
   Vec2 peek_front_track_M_;          // ... where that track stood
   bool peek_broken_off_ = false;     // the one in front moved meanwhile
   std::uint32_t next_track_id_ = 1;
-  // Stepping aside: the one in front has moved (or gone) since; back into line at once.
-  bool front_moved_since_peek() const;
+  // Stepping aside: the one in front has moved (or gone) since, by the sonar or their track;
+  // back into line at once.
+  bool front_moved_since_peek(const Pose2& X_MR) const;
   std::optional<double> last_peek_s_;
   bool peek_saw_left_ = false;  // the last look past the one in front saw the line ahead gone
   bool moving_up_ = false;
