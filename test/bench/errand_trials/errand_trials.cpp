@@ -328,6 +328,12 @@ Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::
   int exit_status = 0;
   bool exited = false;
   std::string reason;
+  // The simulated clock stopping for this long (wall) ends the trial: the world reached its
+  // scenario's time_limit_s (or the host stalled). Until then such a trial waited for the wall
+  // limit (empty seed 9709: 1418 s of wall for nothing).
+  constexpr double kStalledWallS = 30.0;
+  double last_sim_s = -1.0;
+  auto progress_wall = SteadyClock::now();
   while (!g_interrupted) {
     std::this_thread::sleep_for(50ms);
     if (host_exited(pid, &exit_status)) {
@@ -372,6 +378,16 @@ Verdict run_trial(const Options& opt, const Trial& t, int domain, const lineup::
     }
     if (wall_s > opt.wall_limit_s) {
       reason = "wall time limit reached";
+      break;
+    }
+    if (w.sim_s != last_sim_s) {
+      last_sim_s = w.sim_s;
+      progress_wall = SteadyClock::now();
+    } else if (w.sim_s > 0.0 &&
+               std::chrono::duration<double>(SteadyClock::now() - progress_wall).count() > kStalledWallS) {
+      reason = "the simulated clock stopped at " + std::to_string(w.sim_s) +
+               " s (the scenario's time_limit_s, or a stalled host; errand: " +
+               (w.status ? w.status->detail().to_string() : std::string("?")) + ")";
       break;
     }
   }
