@@ -264,7 +264,8 @@ class PeopleDetector final : public lineup::Component {
 
   // At debug level, every frame: who was found and which clusters the person checks turned
   // down, and why (level frame: x right, z forward of the camera).
-  void log_frame(const pd::DetectionResult& res, std::size_t found, const pd::HeadAngles& head) {
+  void log_frame(const pd::DetectionResult& res, const pd::HeadAngles& head) {
+    if (!ctx_->log().should_log(spdlog::level::debug)) return;
     std::string people, rejected;
     for (const auto& d : res.people) {
       people += fmt::format(" (x {:.2f}, z {:.2f}, top {:.2f} m, {:.0f} deg)", d.x_m, d.z_m, d.height_m,
@@ -275,7 +276,7 @@ class PeopleDetector final : public lineup::Component {
                               r.z_m, r.top_m, r.cells);
     }
     ctx_->log().debug("frame seq {} (pan {:.2f}, tilt {:.2f} rad): {} found:{}; {} clusters; rejected:{}", work_.seq,
-                      head.pan_rad, head.tilt_rad, found, people.empty() ? " none" : people, res.clusters,
+                      head.pan_rad, head.tilt_rad, res.people.size(), people.empty() ? " none" : people, res.clusters,
                       rejected.empty() ? " none" : rejected);
   }
 
@@ -326,7 +327,7 @@ class PeopleDetector final : public lineup::Component {
       people.push_back(pdm);
       positions.push_back(o.r.position);
     }
-    if (ctx_->log().should_log(spdlog::level::debug)) log_frame(res, outs.size(), head);
+    log_frame(res, head);
     take_out_robot_motion(work_.stamp_ns);
     const auto ids = tracker_->update(positions);
     for (std::size_t i = 0; i < people.size(); ++i) people[i].id(ids[i]);

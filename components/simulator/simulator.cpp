@@ -416,7 +416,7 @@ class Simulator final : public lineup::Component {
   // until the sim backend of the stereo driver asks for a rate: sim/camera/stereo/rate; 0 = none).
   bool camera_tick(std::uint64_t t) const {
     if (camera_every_ == 0 || camera_period_ == 0) return false;
-    return have_rendered_tick_ ? t >= last_render_tick_ + camera_period_ : t % camera_every_ == 0;
+    return last_render_tick_ ? t >= *last_render_tick_ + camera_period_ : t % camera_every_ == 0;
   }
   void submit_render() {
     if (!render_ || render_busy_ || camera_pub_.matched() == 0) return;
@@ -428,7 +428,6 @@ class Simulator final : public lineup::Component {
     job.head = head_;
     render_busy_ = true;
     last_render_tick_ = tick_;
-    have_rendered_tick_ = true;
     render_->submit(std::move(job));
   }
   // On the executor, after the render thread finished a job.
@@ -671,8 +670,8 @@ class Simulator final : public lineup::Component {
     cup_pub_.publish(m);
   }
 
-  // The cup-holder camera looking into the holder (~1 ms at 160x120 ray cast, ~0.2 ms from the kept shading, so it is
-  // rendered inline). The frame index seeds the noise and the flicker: the same run gives the
+  // The cup-holder camera looking into the holder (160x120, from the shading kept per cup state,
+  // so it is rendered inline). The frame index seeds the noise and the flicker: the same run gives the
   // same images whoever listens.
   void publish_cup_image(Nanos now, bool cup) {
     if (cup_image_pub_.matched() == 0) return;
@@ -736,8 +735,7 @@ class Simulator final : public lineup::Component {
   std::uint64_t pairs_mostly_traced_ = 0;  // more than half of the pixels ray-cast
   double traced_share_sum_ = 0.0;
   std::uint64_t camera_period_ = 0;   // steps between pairs (set with camera_every_; the driver's rate); 0 = none
-  std::uint64_t last_render_tick_ = 0;  // the step of the last pair submitted
-  bool have_rendered_tick_ = false;
+  std::optional<std::uint64_t> last_render_tick_;  // the step of the last pair submitted
   lineup::Subscription rate_sub_;
   std::uint64_t camera_seq_ = 0, camera_no_loan_ = 0, render_generation_ = 0;
   render::StereoCameraConfig camera_config_;

@@ -260,7 +260,13 @@ bool Behavior::spot_taken(const Pose2& spot) const {
   return false;
 }
 
-std::optional<Pose2> Behavior::clear_join(const JoinPlan& plan, const Person& last, double dir) const {
+bool Behavior::body_off_line(const Track& t) const {
+  // Seen twice and lately (a bystander who was asked included); the line's people are followed
+  // by their own spacing rules.
+  return t.hits >= 2 && t.last_seen_s >= last_people_s_ - kTrackForgetS && !is_member(position(t.person.pose));
+}
+
+Pose2 Behavior::clear_join(const JoinPlan& plan, const Person& last, double dir) const {
   // The robot's body at the spot must keep off everyone tracked who is not in the line (their
   // body and arms, kTrackedBodyRadiusM, and 0.1 m), or it stops short of the spot and stands
   // there. Else: the point nearest the spot, within the band behind the last person (its middle
@@ -268,16 +274,14 @@ std::optional<Pose2> Behavior::clear_join(const JoinPlan& plan, const Person& la
   const double keep_m = cfg_.robot_radius_m + kTrackedBodyRadiusM + 0.1;
   std::vector<Vec2> others;
   for (const Track& t : tracks_) {
-    // Everyone seen lately, a bystander who was asked included (as tracked_clearance_ahead_m).
-    if (t.hits < 2 || t.last_seen_s < last_people_s_ - kTrackForgetS || is_member(position(t.person.pose))) continue;
-    others.push_back(position(t.person.pose));
+    if (body_off_line(t)) others.push_back(position(t.person.pose));
   }
   auto clear = [&](const Vec2& q) {
     return std::all_of(others.begin(), others.end(), [&](const Vec2& o) { return norm(q - o) >= keep_m; });
   };
   if (clear(position(plan.pose))) return plan.pose;
   const Vec2 l = position(last.pose);
-  std::optional<Pose2> best;
+  Pose2 best = plan.pose;
   double best_m = kInf;
   for (int i = 0; i <= 6; ++i) {
     const double d = plan.spacing.at(0.2 + 0.6 * i / 6.0);
@@ -291,7 +295,7 @@ std::optional<Pose2> Behavior::clear_join(const JoinPlan& plan, const Person& la
       }
     }
   }
-  return best ? best : std::optional<Pose2>(plan.pose);
+  return best;
 }
 
 void Behavior::evaluate(double now_s, const Pose2& X_MR) {
@@ -375,9 +379,9 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
     join = j.pose;
     why = "joining behind the last of " + std::to_string(ordered.members.size());
     if (!cfg_.paper_mode) {
-      const std::optional<Pose2> clear = clear_join(j, last, dir);
-      if (clear && norm(position(*clear) - position(join)) > 0.01) {
-        join = *clear;
+      const Pose2 clear = clear_join(j, last, dir);
+      if (norm(position(clear) - position(join)) > 0.01) {
+        join = clear;
         why += ", beside someone standing by the spot";
       }
     }
@@ -437,10 +441,8 @@ double Behavior::tracked_clearance_ahead_m(const Pose2& X_MR, double within_m) c
   const double R = cfg_.robot_radius_m + kTrackedBodyRadiusM;
   double c = kInf;
   for (const Track& t : tracks_) {
-    if (t.hits < 2 || t.last_seen_s < last_people_s_ - kTrackForgetS) continue;
-    const Vec2 p_M = position(t.person.pose);
-    if (is_member(p_M)) continue;  // the line's people are followed by their own spacing rules
-    const Vec2 q = to_body(X_MR, p_M);
+    if (!body_off_line(t)) continue;
+    const Vec2 q = to_body(X_MR, position(t.person.pose));
     if (q.x_m <= 0.0 || q.x_m > within_m + R || std::abs(q.y_m) >= R) continue;  // behind: no matter
     c = std::min(c, q.x_m - std::sqrt(R * R - q.y_m * q.y_m));
   }

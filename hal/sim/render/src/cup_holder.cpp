@@ -185,12 +185,11 @@ Image8 expose(const std::vector<float>& shaded, std::uint64_t seed, const CupHol
 }
 
 // Everything but the frame's lighting and noise.
-bool same_scene(const CupHolderCameraConfig& a, const CupHolderCameraConfig& b) {
-  return a.width_px == b.width_px && a.height_px == b.height_px && a.focal_px == b.focal_px &&
-         a.camera_height_m == b.camera_height_m && a.hole_radius_m == b.hole_radius_m &&
-         a.hole_depth_m == b.hole_depth_m && a.rim_width_m == b.rim_width_m && a.cup_radius_m == b.cup_radius_m &&
-         a.cup_top_m == b.cup_top_m && a.cup_offset_x_m == b.cup_offset_x_m &&
-         a.cup_offset_y_m == b.cup_offset_y_m && a.texture_seed == b.texture_seed;
+CupHolderCameraConfig scene_of(CupHolderCameraConfig c) {
+  c.gain = 1.0;
+  c.offset_grey = 0.0;
+  c.noise_sigma = 0.0;
+  return c;
 }
 
 }  // namespace
@@ -203,9 +202,9 @@ Image8 render_cup_holder(bool cup_present, std::uint64_t seed, const CupHolderCa
 Image8 CupHolderRenderer::render(bool cup_present, std::uint64_t seed, const CupHolderCameraConfig& cfg) {
   cfg.validate();
   Cached& c = cached_[cup_present ? 1 : 0];
-  if (c.shaded.empty() || !same_scene(c.scene, cfg)) {
+  if (c.shaded.empty() || c.scene != scene_of(cfg)) {
     c.shaded = shade_cup_holder(cup_present, cfg);
-    c.scene = cfg;
+    c.scene = scene_of(cfg);
   }
   return expose(c.shaded, seed, cfg);
 }

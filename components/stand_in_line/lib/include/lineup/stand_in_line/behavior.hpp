@@ -92,7 +92,7 @@ struct BehaviorConfig {
   // When the one in front stays still for stall_s and hides the point of service and the line
   // ahead, step this far aside and look past them (again at most every peek_interval_s).
   // Looking past them only after peek_stall_s: a service may take long, and every step aside
-  // takes the robot out of its place for ~15 s.
+  // takes the robot out of its place (seed 9411: 20 s before the break-off and the reversing).
   double peek_stall_s = 25.0;
   double peek_aside_m = 0.5;
   double peek_interval_s = 60.0;
@@ -187,7 +187,10 @@ class Behavior {
   bool spot_taken(const Pose2& spot) const;
   // Beyond the paper: the join pose moved, within the band behind `last`, off the body of anyone
   // tracked who is not in the line (the spot itself when it is clear, or nothing is).
-  std::optional<Pose2> clear_join(const JoinPlan& plan, const Person& last, double dir) const;
+  Pose2 clear_join(const JoinPlan& plan, const Person& last, double dir) const;
+  // A tracked person whose body the robot keeps off (the way ahead, the join pose): seen twice
+  // and lately, and not one of the line's members.
+  bool body_off_line(const Track& t) const;
   Command drive_to(const Pose2& X_MR, const Pose2& goal, bool final_heading, Command c) const;
   // sonar_as_legs: a sonar echo stands for a body as wide round it as a laser echo does (else
   // half as wide: the sonar's echoes sit on its beams' axes).

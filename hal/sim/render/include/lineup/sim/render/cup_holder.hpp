@@ -34,6 +34,7 @@ struct CupHolderCameraConfig {
 
   // Throws std::invalid_argument naming the field.
   void validate() const;
+  bool operator==(const CupHolderCameraConfig&) const = default;
 };
 
 // Light that changes from frame to frame, so that a detector cannot compare raw grey levels:
@@ -59,7 +60,7 @@ Image8 render_cup_holder(bool cup_present, std::uint64_t seed,
 
 // The same images, bit for bit, for a camera that renders one frame after another: the holder's
 // shading (ray cast, textured) is kept for each cup state while the scene's geometry stays the
-// same, and each frame applies only its lighting (gain, offset) and noise (~5x less work).
+// same, and each frame applies only its lighting (gain, offset) and noise.
 class CupHolderRenderer {
  public:
   Image8 render(bool cup_present, std::uint64_t seed, const CupHolderCameraConfig& config);
