@@ -85,6 +85,9 @@ IdleWatch Context::watch_process_idle(std::function<void()> fn) {
   auto callback = std::make_shared<std::function<void()>>(std::move(fn));
   const int id = Executor::add_idle_listener([own, alive, pending, callback](const Executor& idle) {
     if (&idle == own || !alive->load(std::memory_order_acquire)) return;
+    // Only the last executor to go idle wakes the watcher: one wake-up per settled step instead of
+    // one per executor that ran (each a context switch of the watcher's thread).
+    if (Executor::others_active(own, &idle)) return;
     if (pending->exchange(true, std::memory_order_acq_rel)) return;  // one call pending is enough
     own->post_idle([alive, pending, callback] {
       pending->store(false, std::memory_order_release);

@@ -49,6 +49,8 @@ struct Executor::Impl : std::enable_shared_from_this<Executor::Impl> {
   bool busy = false;            // a callback is running
   bool started = false;         // dispatching was switched on at least once
   bool idle_announced = false;  // idle listeners were told since the last callback
+  // Had work since it last told the idle listeners (read without its lock by others_active).
+  std::atomic<bool> active{true};
   std::deque<std::function<void()>> tasks;
   std::deque<std::function<void()>> idle_tasks;
   std::deque<std::shared_ptr<SourceImpl>> ready;
@@ -151,6 +153,7 @@ void Executor::Impl::loop() {
       tasks.pop_front();
       busy = true;
       idle_announced = false;
+      active.store(true);
       lock.unlock();
       task();  // tasks report their own errors (run_sync) or must not throw (post)
       lock.lock();
@@ -162,6 +165,7 @@ void Executor::Impl::loop() {
       ready.pop_front();
       busy = true;
       idle_announced = false;
+      active.store(true);
       lock.unlock();
       try {
         source->run();
@@ -204,6 +208,7 @@ void Executor::Impl::loop() {
       auto fn = due->fn;
       busy = true;
       idle_announced = false;
+      active.store(true);
       lock.unlock();
       try {
         fn();
@@ -221,6 +226,7 @@ void Executor::Impl::loop() {
       idle_tasks.pop_front();
       busy = true;
       idle_announced = false;
+      active.store(true);
       lock.unlock();
       task();  // must not throw (as post)
       lock.lock();
@@ -229,6 +235,7 @@ void Executor::Impl::loop() {
     }
     if (!idle_announced && idle_listeners().count.load(std::memory_order_acquire) > 0) {
       idle_announced = true;
+      active.store(false);  // before the listeners look at the others (others_active)
       lock.unlock();
       {
         auto& l = idle_listeners();
@@ -238,6 +245,7 @@ void Executor::Impl::loop() {
       lock.lock();
       continue;  // a listener may have posted work here
     }
+    active.store(false);  // also when nobody listens (announced nothing): it has no work
     woken = false;
     // Tell the clock listener when to wake us, then look at the clock once more: a tick between
     // the scan above and this store would otherwise be missed (the listener fences likewise).
@@ -371,6 +379,15 @@ bool Executor::all_quiescent(Nanos t, const Executor* except) {
     if (!e->quiescent_locked(t)) return false;
   }
   return true;
+}
+
+bool Executor::others_active(const Executor* a, const Executor* b) {
+  std::lock_guard<std::mutex> registry_lock(Impl::registry_mutex());
+  for (const Impl* e : Impl::registry()) {
+    if ((a != nullptr && e == a->impl_.get()) || (b != nullptr && e == b->impl_.get())) continue;
+    if (e->active.load()) return true;
+  }
+  return false;
 }
 
 int Executor::add_idle_listener(std::function<void(const Executor&)> listener) {

@@ -100,7 +100,8 @@ class LINEUP_EXPORT Context {
   // no timer on the simulated clock due at or before t) and nothing new is queued for this one.
   bool others_quiescent(Nanos t) const;
   // `fn` runs on this component's executor, after its own queued work, whenever another
-  // executor of the process has run out of work (coalesced: at most one call pending).
+  // executor of the process has run out of work and no executor but this one still has work
+  // it has not finished (coalesced: at most one call pending).
   IdleWatch watch_process_idle(std::function<void()> fn);
 
   // The DDS topic name after this instance's remaps.

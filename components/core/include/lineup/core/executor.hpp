@@ -69,6 +69,11 @@ class LINEUP_EXPORT Executor {
   // `listener(executor)` is called (on that executor's thread, with no lock held) whenever an
   // executor of the process runs out of work and is about to wait. It must not block.
   static int add_idle_listener(std::function<void(const Executor&)> listener);
+  // Some registered executor but `a` and `b` (either may be null) has had work since it last
+  // told the idle listeners, so it will tell them again: a listener that only cares about the
+  // whole process going idle may wait for that call. Each executor marks itself inactive before
+  // it calls the listeners, so of several going idle at once the last one sees none active.
+  static bool others_active(const Executor* a, const Executor* b);
   static void remove_idle_listener(int id);
 
  private:
