@@ -198,9 +198,17 @@ double Costmap::static_clearance_m(Vec2 p_W) const {
 }
 
 double Costmap::clearance_m(Vec2 p_W) const {
-  double d = static_clearance_m(p_W);
-  for (const auto& tp : points_) d = std::min(d, geom::norm(tp.p_W - p_W));
-  return d;
+  // The nearest point by squared distance, one square root at the end: this runs for every
+  // transient point at every pose the local controller scores, and std::hypot per point was 3.6 %
+  // of a trial's CPU.
+  const double s = static_clearance_m(p_W);
+  double d2 = s * s;
+  for (const auto& tp : points_) {
+    const double dx = tp.p_W.x_m - p_W.x_m;
+    const double dy = tp.p_W.y_m - p_W.y_m;
+    d2 = std::min(d2, dx * dx + dy * dy);
+  }
+  return std::sqrt(d2);
 }
 
 }  // namespace lineup::nav
