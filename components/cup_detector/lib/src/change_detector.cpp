@@ -105,10 +105,12 @@ struct ChangeDetector::Impl {
     auto median = [&](std::vector<float> v) { return median_inplace(v); };
     std::vector<float> tmp(xs.size());
     double best_cost = std::numeric_limits<double>::infinity();
-    auto try_gain = [&](double g) {
-      for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = static_cast<float>(ys[i] - g * xs[i]);
+    // The cost of gain g over every `step`-th sample (each try is two selections over them).
+    auto try_gain = [&](double g, std::size_t step) {
+      tmp.clear();
+      for (std::size_t i = 0; i < xs.size(); i += step) tmp.push_back(static_cast<float>(ys[i] - g * xs[i]));
       const double b = median_inplace(tmp);  // the order of tmp does not matter below
-      for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = static_cast<float>(std::abs(tmp[i] - b));
+      for (float& t : tmp) t = static_cast<float>(std::abs(t - b));
       const double cost = median_inplace(tmp);
       if (cost < best_cost) {
         best_cost = cost;
@@ -116,13 +118,15 @@ struct ChangeDetector::Impl {
         offset = b;
       }
     };
-    // Coarse (0.2 .. 5 in steps of 5^(1/8)), then fine around the best (the least squares
-    // below refine it further).
-    for (int k = -8; k <= 8; ++k) try_gain(std::pow(5.0, k / 8.0));
+    // Coarse (0.2 .. 5 in steps of 5^(1/8)) over every fourth sample, which only centres the
+    // search; then fine around the best over all of them (the least squares below refine it
+    // further). Per 160 x 120 frame: 0.74 ms with the coarse steps over all samples, 0.50 ms
+    // (lineup_bench_cup_detector).
+    constexpr std::size_t kCoarseStep = 4;
+    for (int k = -8; k <= 8; ++k) try_gain(std::pow(5.0, k / 8.0), kCoarseStep);
     const double coarse = gain;
-    for (int k = -4; k <= 4; ++k) {
-      if (k != 0) try_gain(coarse * std::pow(5.0, k / 40.0));
-    }
+    best_cost = std::numeric_limits<double>::infinity();  // the fine costs are over all samples
+    for (int k = -4; k <= 4; ++k) try_gain(coarse * std::pow(5.0, k / 40.0), 1);
     std::vector<float> abs_r(xs.size());
     auto residuals = [&] {
       for (std::size_t i = 0; i < xs.size(); ++i) {
