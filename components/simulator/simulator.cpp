@@ -9,7 +9,7 @@
 // | sim/ground_truth | out | msg::GroundTruth     | sensor  | ground_truth_rate_hz (10 Hz) | EVALUATION ONLY        |
 // | sim/base/odom    | out | msg::Odometry        | sensor  | odom_rate_hz (50 Hz)         | noisy wheel odometry   |
 // | sim/base/state   | out | msg::BaseState       | state   | odom_rate_hz / 5 (10 Hz)     | motors, battery, bump  |
-// | sim/base/bumpers | out | msg::BumpPanels      | sensor  | odom_rate_hz, and on change  | panels from the front  |
+// | sim/base/bumpers | out | msg::BumpPanels      | sensor  | odom_rate_hz / 5, on change  | panels from the front  |
 // | sim/base/sonar   | out | msg::SonarRing       | sensor  | sonar_rate_hz (10 Hz)        | m; +inf = no echo      |
 // | sim/base/laser   | out | msg::LaserStripeScan | sensor  | laser_rate_hz (10 Hz)        | m; +inf = no return    |
 // | sim/cup/state    | out | msg::CupState        | state   | 5 Hz, and on change          | the World's cup holder |
@@ -530,7 +530,9 @@ class Simulator final : public lineup::Component {
     const Nanos now(world_->time_ns());
     const auto bits = world_->bump_bits();
     if (all || tick_ % odom_every_ == 0) publish_odometry(now);
-    if (all || tick_ % odom_every_ == 0 || bits != last_bits_) publish_bumpers(now, bits);
+    // Bumpers with the base state (10 Hz) and at once on a change: at the odometry rate they woke
+    // their three subscribers 40 more times a second with nothing new.
+    if (all || tick_ % state_every_ == 0 || bits != last_bits_) publish_bumpers(now, bits);
     if (all || tick_ % state_every_ == 0 || bits != last_bits_) publish_state(now, bits);
     last_bits_ = bits;
     if (all || tick_ % sonar_every_ == 0) publish_sonar(now);
