@@ -1,6 +1,6 @@
 # The errand trial suite (issue 6): seeded trials of the whole coffee errand in simulation, each
 # a lineup_host process, judged against ground truth. Run by hand for the numbers:
-#   build/test/bench/errand_trials/lineup_bench_errand_trials --trials 200 --modes both --jobs 2
+#   build/test/bench/errand_trials/lineup_bench_errand_trials --trials 200 --modes both
 add_executable(lineup_bench_errand_trials errand_trials.cpp)
 target_include_directories(lineup_bench_errand_trials PRIVATE ${PROJECT_SOURCE_DIR}/test)
 target_link_libraries(lineup_bench_errand_trials PRIVATE lineup::core lineup::map lineup::line_model CLI11::CLI11 yaml-cpp)

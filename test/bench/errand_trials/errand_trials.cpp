@@ -14,7 +14,7 @@
 // the paper switched off) and the full behaviour, the simulated/wall time ratio, and the reason
 // for every failure; each failed trial keeps its deployment, host log and trace PNG in --out.
 //
-//   lineup_bench_errand_trials --trials 200 --modes both --jobs 2 --out /tmp/trials
+//   lineup_bench_errand_trials --trials 200 --modes both --out /tmp/trials
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -77,7 +77,10 @@ struct Options {
   std::vector<std::string> families;
   std::string modes = "full";  // full | paper | both
   int trials = 18;
-  int jobs = 1;
+  // One more trial than cores: a trial is a chain of executors handing each step on in lockstep,
+  // so it keeps about one core busy and leaves it idle at each hand-over. Short seed 9801 here
+  // (2 cores): 2 at once 7.35 s of wall per trial, 3 at once 6.93 s, 4 at once 6.90 s.
+  int jobs = std::clamp(static_cast<int>(std::thread::hardware_concurrency()) + 1, 1, 8);
   std::uint32_t seed = 1000;
   int first_domain = 220;
   double sim_limit_s = 1200.0;
@@ -434,7 +437,7 @@ int main(int argc, char** argv) {
   app.add_option("--trials", opt.trials, "trials per mode, spread over the families round-robin")->check(CLI::PositiveNumber);
   app.add_option("--families", opt.families, "families to run (default: all)")->delimiter(',');
   app.add_option("--modes", opt.modes, "full, paper or both")->check(CLI::IsMember({"full", "paper", "both"}));
-  app.add_option("--jobs", opt.jobs, "trials at once (each is one host process)")->check(CLI::Range(1, 8));
+  app.add_option("--jobs", opt.jobs, "trials at once (each is one host process; default: cores + 1)")->check(CLI::Range(1, 8));
   app.add_option("--seed", opt.seed, "seed of the first trial; trial i uses seed + i");
   app.add_option("--first-domain", opt.first_domain, "DDS domain of job 0; job j uses first + j")->check(CLI::Range(0, 232));
   app.add_option("--sim-limit-s", opt.sim_limit_s, "simulated time limit per trial, s");
