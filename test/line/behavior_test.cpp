@@ -300,7 +300,7 @@ TEST_CASE("behaviour: people hidden behind the one nearer the camera are not for
   for (int i = 0; i < 4; ++i) b.on_people(t += 0.2, side, 0.0, det.detect(people, side, 0.0));
   REQUIRE(b.tracks().size() == 3u);
   // From behind, on the line's axis: only the last is seen; the two ahead are hidden behind them.
-  const Pose2 behind{-2.6, 0.0, 0.0};
+  const Pose2 behind{-2.9, 0.0, 0.0};  // 1.3 m behind the last: nearer, the detector misses them
   for (int i = 0; i < 8; ++i) {
     const auto seen = det.detect(people, behind, 0.0);
     REQUIRE(seen.size() == 1u);
@@ -310,6 +310,29 @@ TEST_CASE("behaviour: people hidden behind the one nearer the camera are not for
   // Someone in plain view who is no longer there is forgotten.
   const std::vector<TruePerson> two(people.begin(), people.begin() + 2);
   for (int i = 0; i < 4; ++i) b.on_people(t += 0.2, side, 0.0, det.detect(two, side, 0.0));
+  CHECK(b.tracks().size() == 2u);
+}
+
+TEST_CASE("behaviour: someone too near for the camera hides who stands behind them", "[behavior][occlusion]") {
+  // Seed 10032 of the trials: a bystander 0.7 m in front of the robot, nearer than the detector
+  // finds people, hid the customer at the point of service. Not seen, the customer was counted
+  // as missed and forgotten, and the robot took the head of the line; the bystander's own track
+  // was forgotten too, so nothing told the robot what blocked its way.
+  Behavior b(mode(false));
+  b.start(kPos, 0.0);
+  const std::vector<TruePerson> people = {{{0.0, 0.0, 0.0}, 1}, {{-1.6, 0.1, kPi / 2}, 2}};
+  FakeDetector det(exact_detector(), 5);
+  double t = 0.0;
+  const Pose2 side{-0.8, -2.0, kPi / 2};  // both seen from here
+  for (int i = 0; i < 4; ++i) b.on_people(t += 0.2, side, 0.0, det.detect(people, side, 0.0));
+  REQUIRE(b.tracks().size() == 2u);
+  // 0.7 m behind the bystander, facing the point of service: the camera reports nobody.
+  const Pose2 near{-2.3, 0.05, 0.0};
+  for (int i = 0; i < 8; ++i) {
+    const auto seen = det.detect(people, near, 0.0);
+    REQUIRE(seen.empty());
+    b.on_people(t += 0.2, near, 0.0, seen);
+  }
   CHECK(b.tracks().size() == 2u);
 }
 
@@ -617,12 +640,13 @@ TEST_CASE("behaviour in line: asks the one in front who stays still while the li
     const double x0 = rig.robot.x_m;
     CHECK(x0 == Approx(-2.45).margin(0.1));
     // A while later (longer than front_reaction_s: they all stood still meanwhile) the head is
-    // served and leaves, the second moves up (a little aside, so the camera sees them past the
-    // third); the third stands still: not in line after all.
+    // served and leaves, the second moves up (0.7 m aside, so the camera sees them past the third,
+    // whose body 0.85 m in front hides 0.23 rad to each side); the third stands still: not in line
+    // after all.
     rig.run_until([] { return false; }, cfg.front_reaction_s + 1.0);
     REQUIRE(rig.b.state() == State::kInLine);
     rig.people[0].pose = {1.0, 2.0, 0.0};
-    rig.people[1].pose = {0.0, 0.45, 0.0};
+    rig.people[1].pose = {0.0, 0.7, 0.0};
     rig.run_until([&] { return rig.b.state() != State::kInLine; }, 40.0);
     if (paper) {
       CHECK(rig.said.empty());
@@ -649,7 +673,7 @@ TEST_CASE("behaviour in line: the one in front moving up with the line is not as
   Rig rig = in_line_behind(3, false);
   rig.run_until([] { return false; }, rig.b.config().front_reaction_s + 1.0);
   rig.people[0].pose = {1.0, 2.0, 0.0};
-  rig.people[1].pose = {0.0, 0.45, 0.0};
+  rig.people[1].pose = {0.0, 0.7, 0.0};
   rig.people[2].pose.x_m += 0.25;
   rig.run_until([&] { return rig.b.state() != State::kInLine; }, 40.0);
   CHECK(rig.said.empty());

@@ -16,8 +16,8 @@ std::vector<SeenPerson> FakeDetector::detect(const std::vector<TruePerson>& peop
     const Vec2 d = position(p.pose) - position(X_WR);
     const double range = norm(d);
     const double bearing = wrap_angle(std::atan2(d.y_m, d.x_m) - X_WR.theta_rad - pan_rad);
-    if (range < cfg_.min_range_m || range > cfg_.max_range_m || std::abs(bearing) > 0.5 * cfg_.fov_rad) continue;
-    in_view.push_back({range, bearing, &p});
+    if (range > cfg_.max_range_m || std::abs(bearing) > 0.5 * cfg_.fov_rad) continue;
+    in_view.push_back({range, bearing, &p});  // nearer than min_range_m: in the image, not reported
   }
   std::sort(in_view.begin(), in_view.end(), [](const Cand& a, const Cand& b) { return a.range_m < b.range_m; });
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -27,9 +27,11 @@ std::vector<SeenPerson> FakeDetector::detect(const std::vector<TruePerson>& peop
     const Cand& c = in_view[i];
     bool hidden = false;
     for (std::size_t j = 0; j < i; ++j) {
-      hidden = hidden || std::abs(wrap_angle(in_view[j].bearing_rad - c.bearing_rad)) < cfg_.occlusion_rad;
+      // A body (0.2 m to each side of its centre) hides what is right behind it, wider the nearer.
+      const double half_rad = std::max(cfg_.occlusion_rad, std::atan2(0.2, in_view[j].range_m));
+      hidden = hidden || std::abs(wrap_angle(in_view[j].bearing_rad - c.bearing_rad)) < half_rad;
     }
-    if (hidden || u01(rng_) < cfg_.miss_probability) continue;
+    if (c.range_m < cfg_.min_range_m || hidden || u01(rng_) < cfg_.miss_probability) continue;
     const double sigma = cfg_.position_sigma_m + cfg_.position_sigma_per_m * c.range_m;
     const Vec2 p_R = to_body(X_WR, position(c.p->pose));
     // Seen from behind (the person faces away from the camera): the orientation is worst.

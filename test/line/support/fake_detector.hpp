@@ -17,14 +17,15 @@ namespace lineup::line::testing {
 
 struct FakeDetectorConfig {
   double fov_rad = 1.13;          // 65 deg, the simulated camera
-  double min_range_m = 0.6;
+  double min_range_m = 1.1;        // the stereo detector: 80 % found at 1.1 m, 34 % at 1.0 m
   double max_range_m = 4.0;
   double miss_probability = 0.05;
   double position_sigma_m = 0.03;       // + position_sigma_per_m * distance
   double position_sigma_per_m = 0.015;
   double orientation_sigma_side_rad = 0.12;
   double orientation_sigma_back_rad = 0.35;
-  double occlusion_rad = 0.10;    // a person within this bearing of a nearer one is hidden
+  double occlusion_rad = 0.10;    // a person within this bearing of a nearer one is hidden (at least;
+                                  // wider when the nearer one is within 2 m: 0.2 m of their body)
 };
 
 struct TruePerson {

@@ -220,6 +220,13 @@ void Behavior::on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad,
     if (std::isfinite(s.p_R.x_m) && std::isfinite(s.p_R.y_m)) seen_M.push_back(to_world(X_MR, s.p_R));
   }
   const Vec2 cam = position(X_MR);
+  // Someone tracked nearer than the camera sees people (beside the robot) hides what stands
+  // behind them too, unseen themselves (seed 10032: a bystander 0.7 m in front hid the point of
+  // service; its customer, taken for gone, left "nobody at the point of service").
+  for (const Track& t : tracks_) {
+    const Vec2 p = position(t.person.pose);
+    if (t.hits >= 2 && norm(p - cam) < cfg_.camera_min_range_m) seen_M.push_back(p);
+  }
   auto hidden = [&](const Vec2& p) {
     return std::any_of(seen_M.begin(), seen_M.end(), [&](const Vec2& q) { return hides(cam, q, p); });
   };
