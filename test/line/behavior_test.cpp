@@ -209,11 +209,22 @@ TEST_CASE("behaviour: approaches the observation point 1.5 m beside the point of
 
 TEST_CASE("behaviour: nobody at the point of service: takes the head of the line", "[behavior]") {
   for (bool paper : {true, false}) {
+    INFO("paper_mode " << paper);
     Rig rig(mode(paper), {0.0, -1.5, kPi / 2});
     rig.b.start(kPos, 0.0);
     REQUIRE(rig.run_until_state(State::kJoining, 20.0));
     CHECK(rig.b.line().members.empty());
-    REQUIRE(rig.run_until_state(State::kAtHead, 60.0));
+    // Beyond the paper, from behind along the line's axis, as the next customer steps up, not
+    // along the counter's face from the observation point (seed 10059: blocked at the counter's
+    // corner, the robot ordered from there and was never served).
+    bool from_behind = false;
+    REQUIRE(rig.run_until(
+        [&] {
+          from_behind = from_behind || (rig.robot.x_m < -0.6 && std::abs(rig.robot.y_m) < 0.15);
+          return rig.b.state() == State::kAtHead;
+        },
+        90.0));
+    CHECK(from_behind == !paper);
     CHECK(norm(position(rig.robot) - position(kPos)) < 0.08);
     CHECK(std::abs(wrap_angle(rig.robot.theta_rad)) < 0.08);  // facing the counter
     CHECK(rig.b.people_ahead() == 0);
@@ -751,13 +762,11 @@ TEST_CASE("behaviour in line: behind a still bystander who hides the line, steps
     const TruePerson bystander{{-2.35, 0.45, 0.0}, 9};
     rig.people.push_back(bystander);
     if (k.side_bystander) rig.people.push_back({{-0.8, -0.6, kPi / 2}, 10});
-    // The laser alone (no sonar modelled): with the sonar ring of legs_all_round the side-bystander
-    // case ends behind the side bystander after going round the first one (not solved yet).
-    rig.ranges = [](const Rig& r) {
-      RangePoints p = legs_in_front(r.robot, r.people);
-      p.sonar_valid = false;
-      return p;
-    };
+    // The laser and the sonar ring. Once the line is served and gone, the side bystander stands
+    // nearest the point of service (1 m): left out of the line whenever it was ordered, and still
+    // since, they are not made its head (before, the robot went round the first bystander and
+    // queued behind this one).
+    rig.ranges = [](const Rig& r) { return legs_all_round(r.robot, r.people); };
     rig.b.start(kPos, 0.0);
     REQUIRE(rig.run_until_state(State::kInLine, 200.0));
     REQUIRE(rig.b.line().members.size() == 4);  // the bystander taken for the fourth

@@ -21,6 +21,9 @@ constexpr double kTrackedBodyRadiusM = 0.36;  // a tracked person, for the way a
                                               // body (shoulders and arms, 0.33 m) and 3 cm of error
 constexpr double kTrackedStopM = 0.06;        // stop when the rim comes this near such a body
 constexpr double kTrackForgetS = 10.0;        // tracks not seen this long do not block the way
+constexpr double kHeadApproachM = 0.9;         // an empty head is entered from this far behind it
+constexpr double kHeadApproachOffAxisRad = 0.5;  // ... when the robot stands further off the axis
+constexpr double kHeadBlockedM = 0.8;          // blocked further from an empty head: not queued there
 
 // A goal remembered for something done once per goal (blocked, looked, backed off): the same
 // goal when within 0.3 m.
@@ -107,6 +110,7 @@ void Behavior::start(const Pose2& point_of_service, double now_s) {
   blocked_goal_.reset();
   blocked_look_goal_.reset();
   looked_down_line_ = false;
+  to_empty_head_ = false;
   backoff_from_.reset();
   backoff_goal_.reset();
   asked_s_.reset();
@@ -140,14 +144,6 @@ void Behavior::leave(double now_s) {
   goal_final_heading_ = true;
   phase_ = Phase::kDrive;
   set_state(State::kLeaving, "stepping out of the line", now_s);
-}
-
-std::vector<Person> Behavior::usable_people() const {
-  std::vector<Person> out;
-  for (const Track& t : tracks_) {
-    if (usable(t)) out.push_back(t.person);
-  }
-  return out;
 }
 
 bool Behavior::is_member(const Vec2& p_M) const {
@@ -305,9 +301,65 @@ Pose2 Behavior::clear_join(const JoinPlan& plan, const Person& last, double dir)
   return best;
 }
 
+bool Behavior::left_is_off_line(const Pose2& X_MR) const {
+  const Vec2 axis = unit(pos_.theta_rad);
+  const Vec2 wl = to_world(X_MR, {0.3, 0.8}), wr = to_world(X_MR, {0.3, -0.8});
+  return std::abs(cross(axis, wl - position(pos_))) >= std::abs(cross(axis, wr - position(pos_)));
+}
+
+Pose2 Behavior::side_step(const Pose2& X_MR) const {
+  // 0.8 m aside: away from the line's axis (never toward the people in it), unless the sonar
+  // sees that side blocked within 1 m and the other side clearer.
+  double left = kInf, right = kInf;
+  for (const Vec2& p : ranges_.sonar_R) {
+    if (p.y_m > 0.0 && p.x_m > -0.3) left = std::min(left, norm(p));
+    if (p.y_m < 0.0 && p.x_m > -0.3) right = std::min(right, norm(p));
+  }
+  bool go_left = left_is_off_line(X_MR);
+  if (go_left && left < 1.0 && right > left) go_left = false;
+  if (!go_left && right < 1.0 && left > right) go_left = true;
+  const Vec2 w = to_world(X_MR, {0.3, go_left ? 0.8 : -0.8});
+  return {w.x_m, w.y_m, 0.0};
+}
+
+void Behavior::head_approach(const Pose2& X_MR) {
+  // Beyond the paper: into an empty head of the line from behind, along the line's direction, as
+  // the next customer steps up, when the robot stands off that axis (beside the point of service
+  // or further): not diagonally past the counter's corner (seed 10059: blocked at the corner 1 m
+  // short of the point of service, it ordered from there and was never served).
+  const Vec2 rel = position(X_MR) - position(pos_);
+  if (norm(rel) <= kHeadApproachM + 0.2 ||
+      std::abs(wrap_angle(std::atan2(rel.y_m, rel.x_m) - pos_.theta_rad)) <= kHeadApproachOffAxisRad) {
+    return;
+  }
+  const Vec2 behind = position(pos_) + kHeadApproachM * unit(pos_.theta_rad);
+  waypoints_.push_back({behind.x_m, behind.y_m, 0.0});
+}
+
 void Behavior::evaluate(double now_s, const Pose2& X_MR) {
-  const std::vector<Person> people = usable_people();
-  const OrderedLine ordered = order_line(ps_, rules_, people, pos_);
+  std::vector<Track*> seen;  // the usable tracks, in the order of `people`
+  std::vector<Person> people;
+  for (Track& t : tracks_) {
+    if (!usable(t)) continue;
+    seen.push_back(&t);
+    people.push_back(t.person);
+  }
+  OrderedLine ordered = order_line(ps_, rules_, people, pos_);
+  // Beyond the paper: someone left out of the line whenever it was ordered, and still since, is
+  // not made its head by standing nearest the point of service once the line has gone, unless
+  // they stand at the counter itself (behaviour test "behind a still bystander ...": a bystander
+  // beside the line's middle, 1 m from the point of service, was taken for the head when the
+  // customers had been served).
+  for (int guard = 0; !cfg_.paper_mode && !ordered.empty() && guard < 4; ++guard) {
+    const Track& head = *seen[ordered.members.front()];
+    if (!head.off_line_since_s || head.last_moved_s > *head.off_line_since_s ||
+        norm(position(head.person.pose) - position(pos_)) <= rules_.head_radius_m) {
+      break;
+    }
+    seen.erase(seen.begin() + static_cast<std::ptrdiff_t>(ordered.members.front()));
+    people.erase(people.begin() + static_cast<std::ptrdiff_t>(ordered.members.front()));
+    ordered = order_line(ps_, rules_, people, pos_);
+  }
   const bool was_commit_look = look_for_commit_;
   look_for_commit_ = false;
   was_look_at_end_ = look_at_end_;
@@ -323,12 +375,16 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
   // The people seen now who are not in the line: never taken for someone ahead in it later
   // (seed 9323: a bystander beside the line, nearer the point of service than the one in front,
   // stood still; taken for the next one ahead, it kept the robot waiting for good).
-  {
-    std::size_t k = 0;
-    for (Track& t : tracks_) {
-      if (!usable(t)) continue;  // the indices are usable_people()'s
-      t.off_line = std::find(ordered.members.begin(), ordered.members.end(), k) == ordered.members.end();
-      ++k;
+  for (Track& t : tracks_) {
+    if (!usable(t)) continue;
+    const auto it = std::find(seen.begin(), seen.end(), &t);
+    const auto k = static_cast<std::size_t>(it - seen.begin());
+    t.off_line = it == seen.end() ||
+                 std::find(ordered.members.begin(), ordered.members.end(), k) == ordered.members.end();
+    if (!t.off_line) {
+      t.off_line_since_s.reset();
+    } else if (!t.off_line_since_s) {
+      t.off_line_since_s = now_s;
     }
   }
   Pose2 join;
@@ -396,6 +452,7 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
   view_.join_pose = join;
   planned_s_ = now_s;
   people_ahead_ = static_cast<int>(ordered.members.size());
+  to_empty_head_ = ordered.empty();
   const bool same_plan = planned && norm(position(*planned) - position(join)) < 0.3;
   if (planned && !same_plan && state_ == State::kJoining) ++replans_;
   goal_ = join;
@@ -406,6 +463,8 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
     // (after looking from further along, the robot may not stand beside the spot yet).
     const Vec2 beside = position(join) + cfg_.observe_offset_m * unit(view_.direction_rad + side_ * 0.5 * kPi);
     if (norm(beside - position(X_MR)) > 0.4) waypoints_.push_back({beside.x_m, beside.y_m, 0.0});
+  } else if (!cfg_.paper_mode) {
+    head_approach(X_MR);
   }
   phase_ = Phase::kDrive;
   if (cfg_.paper_mode || (was_commit_look && same_plan)) {
@@ -880,6 +939,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
         goal_ = j.pose;
         goal_final_heading_ = true;
         committed_ = true;
+        to_empty_head_ = ahead == nullptr;
         phase_ = Phase::kDrive;
         view_.join_pose = j.pose;
         ++replans_;
@@ -971,6 +1031,11 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
   const bool detour = !waypoints_.empty();
   const Pose2 target = detour ? waypoints_.front() : goal_;
   if (state_ == State::kJoining) {
+    // Beyond the paper: walking up to an empty head from behind, the laser sees the counter's face
+    // from 2 m; remembered, it ends the line once the robot stands there (at the point of service
+    // the laser is 0.2-0.3 m from the face and its 30-degree fan covers 0.12-0.17 m of it, too
+    // little to tell from legs: the empty counter's robot, come from behind, stood for good).
+    if (to_empty_head_ && !cfg_.paper_mode && !counter_M_) counter_ahead(X_MR, nullptr);
     c.head_pan_rad = wrap_angle(heading(position(X_MR), position(goal_)) - X_MR.theta_rad);
     if (norm(position(goal_) - position(X_MR)) < 0.5) c.head_pan_rad = 0.0;
     // Beyond the paper: keep watching the spot while entering; someone there -> look again.
@@ -1016,6 +1081,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     // spot (someone who took the spot meanwhile: the "new situation" that confused it).
     const bool paper_step_round = cfg_.paper_mode && state_ == State::kJoining &&
                                   !same_spot(blocked_goal_, position(goal_));
+
     // A bystander is gone round on the way to a waypoint too (the one beside the spot: seed 9105).
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 2.0 &&
         (!detour || (person_blocks && waypoints_.size() < 6)) &&
@@ -1042,19 +1108,6 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         detail_ = "the way is blocked: looking from here";
         return d;
       }
-      // Away from the line (never toward the people in it), unless that side is blocked.
-      double left = kInf, right = kInf;
-      for (const Vec2& p : ranges_.sonar_R) {
-        if (p.y_m > 0.0 && p.x_m > -0.3) left = std::min(left, norm(p));
-        if (p.y_m < 0.0 && p.x_m > -0.3) right = std::min(right, norm(p));
-      }
-      const Vec2 wl = to_world(X_MR, {0.3, 0.8}), wr = to_world(X_MR, {0.3, -0.8});
-      const Vec2 axis = unit(pos_.theta_rad);
-      const double off_l = std::abs(cross(axis, wl - position(pos_)));
-      const double off_r = std::abs(cross(axis, wr - position(pos_)));
-      bool go_left = off_l >= off_r;
-      if (go_left && left < 1.0 && right > left) go_left = false;
-      if (!go_left && right < 1.0 && left > right) go_left = true;
       if (person_blocks) {
         // Beyond the paper: round the person who blocks the way (a bystander, someone not in
         // the line), outside their body and arms, on the side of the spot when joining (else the
@@ -1063,7 +1116,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         // bumped four times on the way down the line).
         const bool prefer_left = state_ == State::kJoining
                                      ? cross(unit(X_MR.theta_rad), position(goal_) - position(X_MR)) > 0.0
-                                     : off_l >= off_r;
+                                     : left_is_off_line(X_MR);
         const double keep_off_m = cfg_.robot_radius_m + kTrackedBodyRadiusM + 0.1;
         if (state_ != State::kJoining && norm(position(goal_) - blocker_M) < keep_off_m) {
           // A place to look from, not a spot in the line: moved out of their way.
@@ -1095,8 +1148,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         waypoints_.insert(waypoints_.begin(), round.begin(), round.end());
         return d;
       }
-      const Vec2 w = go_left ? wl : wr;
-      waypoints_.insert(waypoints_.begin(), Pose2{w.x_m, w.y_m, 0.0});
+      waypoints_.insert(waypoints_.begin(), side_step(X_MR));
       return d;
     }
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 3.0 && state_ == State::kJoining) {
@@ -1105,6 +1157,13 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
       blocked_goal_ = position(goal_);
       if (cfg_.paper_mode) {
         set_state(State::kInLine, "in line (blocked while entering)", now_s);
+      } else if (again && to_empty_head_ && norm(position(goal_) - position(X_MR)) > kHeadBlockedM) {
+        // Beyond the paper: blocked again on the way to a head with nobody seen in line, short of
+        // it: whatever blocks is no one to queue behind (seeds 10032, 9941: a bystander by the
+        // line's end, too near for the camera; taken for someone in line, the robot stood behind
+        // them for good). Step round it and drive on.
+        waypoints_.insert(waypoints_.begin(), side_step(X_MR));
+        detail_ = "blocked on the way to the head: stepping round what blocks it";
       } else if (again) {
         // Blocked on the way to the same spot after looking again: whoever blocks it stands in
         // line ahead (the look did not see them, e.g. hidden); follow them as the one in front.

@@ -135,6 +135,7 @@ struct Track {
   int misses = 0;
   bool bystander = false;  // judged not in line (asked, did not move up)
   bool off_line = false;   // seen when the line was last ordered, and not in it
+  std::optional<double> off_line_since_s;  // ... in every ordering since then
 };
 
 struct LineView {
@@ -180,7 +181,9 @@ class Behavior {
   void set_state(State s, std::string detail, double now_s);
   void begin_look(const Vec2& target, double now_s);
   void evaluate(double now_s, const Pose2& X_MR);
-  std::vector<Person> usable_people() const;
+  void head_approach(const Pose2& X_MR);  // a waypoint behind an empty head, when off its axis
+  bool left_is_off_line(const Pose2& X_MR) const;  // stepping left leads further off the line's axis
+  Pose2 side_step(const Pose2& X_MR) const;        // a waypoint 0.8 m aside, away from the line
   // Whether one of the people the robot is joining (the line's members) stands within 0.4 m.
   bool is_member(const Vec2& p_M) const;
   bool in_view(const Vec2& p_M, const Pose2& X_MR, double pan_rad) const;
@@ -265,6 +268,7 @@ class Behavior {
   std::optional<Vec2> backoff_goal_;       // the goal it last backed off for
   std::string backoff_detail_;             // the detail before backing off, shown again after
   bool looked_down_line_ = false;          // nobody at the point of service: looked down the line
+  bool to_empty_head_ = false;             // the goal is the head of a line with nobody seen in it
   std::optional<std::pair<Vec2, Vec2>> counter_M_;  // a point of the counter's face and its normal
   mutable bool blocked_ = false;  // the last drive_to stopped for an obstacle
   // In line: stepping aside to look past the one in front.
