@@ -9,7 +9,7 @@
 // | base/odom         | in  | msg::Odometry        | sensor  | 50 Hz                  | frame "odom" |
 // | base/sonar        | in  | msg::SonarRing       | sensor  | 10 Hz                  | echoes become obstacle points (m) |
 // | base/laser        | in  | msg::LaserStripeScan | sensor  | 10 Hz                  | returns become obstacle points (m) |
-// | base/bumpers      | in  | msg::BumpPanels      | sensor  | 50 Hz                  | a pressed panel aborts the goal |
+// | base/bumpers      | in  | msg::BumpPanels      | sensor  | 10 Hz, and on change   | a pressed panel aborts the goal |
 // | people/detections | in  | msg::People          | sensor  | camera rate            | robot frame; personal-space costs |
 // | nav/cmd_vel       | out | msg::VelocityCommand | command | control_rate_hz (10)   | while a goal runs, one zero after; source NAVIGATOR |
 // | nav/status        | out | msg::NavStatus       | state   | on change, status_rate_hz (2) while active | distance remaining (m), eta (s), reason |
