@@ -532,8 +532,10 @@ class Simulator final : public lineup::Component {
     if (all || tick_ % odom_every_ == 0) publish_odometry(now);
     // Bumpers with the base state (10 Hz) and at once on a change: at the odometry rate they woke
     // their three subscribers 40 more times a second with nothing new.
-    if (all || tick_ % state_every_ == 0 || bits != last_bits_) publish_bumpers(now, bits);
-    if (all || tick_ % state_every_ == 0 || bits != last_bits_) publish_state(now, bits);
+    if (all || tick_ % state_every_ == 0 || bits != last_bits_) {
+      publish_bumpers(now, bits);
+      publish_state(now, bits);
+    }
     last_bits_ = bits;
     if (all || tick_ % sonar_every_ == 0) publish_sonar(now);
     if (all || tick_ % laser_every_ == 0) publish_laser(now);

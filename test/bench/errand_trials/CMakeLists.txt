@@ -10,7 +10,7 @@ add_dependencies(lineup_bench_errand_trials lineup_host)
 lineup_set_warnings(lineup_bench_errand_trials)
 
 # The small fast subset in ctest: one whole errand (empty counter) through the full pipeline,
-# judged against ground truth; fails unless it succeeds. About a minute here.
+# judged against ground truth; fails unless it succeeds. 10.3 s here (ctest, 2026-12-24).
 add_test(NAME errand_trial_smoke
          COMMAND lineup_bench_errand_trials --trials 1 --families empty --require-success
                  --wall-limit-s 900 --first-domain 225 --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)

@@ -103,7 +103,8 @@ struct ChangeDetector::Impl {
       return static_cast<double>(v[v.size() / 2]);
     };
     auto median = [&](std::vector<float> v) { return median_inplace(v); };
-    std::vector<float> tmp(xs.size());
+    std::vector<float> tmp;
+    tmp.reserve(xs.size());
     double best_cost = std::numeric_limits<double>::infinity();
     // The cost of gain g over every `step`-th sample (each try is two selections over them).
     auto try_gain = [&](double g, std::size_t step) {

@@ -337,27 +337,29 @@ void Behavior::head_approach(const Pose2& X_MR) {
 }
 
 void Behavior::evaluate(double now_s, const Pose2& X_MR) {
-  std::vector<Track*> seen;  // the usable tracks, in the order of `people`
-  std::vector<Person> people;
+  std::vector<Track*> usable_tracks;
   for (Track& t : tracks_) {
-    if (!usable(t)) continue;
-    seen.push_back(&t);
-    people.push_back(t.person);
+    if (usable(t)) usable_tracks.push_back(&t);
   }
+  std::vector<Track*> candidates = usable_tracks;  // those the line is ordered from, as `people`
+  std::vector<Person> people;
+  for (const Track* t : candidates) people.push_back(t->person);
   OrderedLine ordered = order_line(ps_, rules_, people, pos_);
   // Beyond the paper: someone left out of the line whenever it was ordered, and still since, is
   // not made its head by standing nearest the point of service once the line has gone, unless
   // they stand at the counter itself (behaviour test "behind a still bystander ...": a bystander
   // beside the line's middle, 1 m from the point of service, was taken for the head when the
   // customers had been served).
-  for (int guard = 0; !cfg_.paper_mode && !ordered.empty() && guard < 4; ++guard) {
-    const Track& head = *seen[ordered.members.front()];
+  // Each pass drops one candidate, so this ends.
+  while (!cfg_.paper_mode && !ordered.empty()) {
+    const std::size_t h = ordered.members.front();
+    const Track& head = *candidates[h];
     if (!head.off_line_since_s || head.last_moved_s > *head.off_line_since_s ||
         norm(position(head.person.pose) - position(pos_)) <= rules_.head_radius_m) {
       break;
     }
-    seen.erase(seen.begin() + static_cast<std::ptrdiff_t>(ordered.members.front()));
-    people.erase(people.begin() + static_cast<std::ptrdiff_t>(ordered.members.front()));
+    candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(h));
+    people.erase(people.begin() + static_cast<std::ptrdiff_t>(h));
     ordered = order_line(ps_, rules_, people, pos_);
   }
   const bool was_commit_look = look_for_commit_;
@@ -375,16 +377,13 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
   // The people seen now who are not in the line: never taken for someone ahead in it later
   // (seed 9323: a bystander beside the line, nearer the point of service than the one in front,
   // stood still; taken for the next one ahead, it kept the robot waiting for good).
-  for (Track& t : tracks_) {
-    if (!usable(t)) continue;
-    const auto it = std::find(seen.begin(), seen.end(), &t);
-    const auto k = static_cast<std::size_t>(it - seen.begin());
-    t.off_line = it == seen.end() ||
-                 std::find(ordered.members.begin(), ordered.members.end(), k) == ordered.members.end();
-    if (!t.off_line) {
-      t.off_line_since_s.reset();
-    } else if (!t.off_line_since_s) {
-      t.off_line_since_s = now_s;
+  for (Track* t : usable_tracks) t->off_line = true;
+  for (const std::size_t k : ordered.members) candidates[k]->off_line = false;
+  for (Track* t : usable_tracks) {
+    if (!t->off_line) {
+      t->off_line_since_s.reset();
+    } else if (!t->off_line_since_s) {
+      t->off_line_since_s = now_s;
     }
   }
   Pose2 join;
@@ -1081,7 +1080,6 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     // spot (someone who took the spot meanwhile: the "new situation" that confused it).
     const bool paper_step_round = cfg_.paper_mode && state_ == State::kJoining &&
                                   !same_spot(blocked_goal_, position(goal_));
-
     // A bystander is gone round on the way to a waypoint too (the one beside the spot: seed 9105).
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 2.0 &&
         (!detour || (person_blocks && waypoints_.size() < 6)) &&
