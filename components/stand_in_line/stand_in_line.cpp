@@ -347,6 +347,10 @@ class StandInLine final : public lineup::Component {
       publish_status();
       publish_estimate();
     }
+    if (ctx_->log().should_log(spdlog::level::debug) && now - last_plan_log_s_ >= 5.0) {
+      last_plan_log_s_ = now;
+      ctx_->log().debug("{}: {}", line::to_string(behavior_->state()), behavior_->plan_summary());
+    }
   }
 
   void send_velocity(double v, double w) {
@@ -460,6 +464,7 @@ class StandInLine final : public lineup::Component {
   double last_pan_s_ = 0.0;
   line::State last_state_ = line::State::kIdle;
   std::string last_detail_;
+  double last_plan_log_s_ = -1e9;  // the last debug line of the plan
   std::string failed_detail_;
   std::uint64_t dropped_ = 0;
   std::uint64_t cmd_seq_ = 0, head_seq_ = 0, speech_seq_ = 0, status_seq_ = 0, estimate_seq_ = 0;

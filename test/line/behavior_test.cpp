@@ -445,6 +445,37 @@ TEST_CASE("behaviour: a bystander just beyond the spot, on the far side of the l
   CHECK(w.nearest_m > kContactM);
 }
 
+// Seeds 10432 and 10468: the same on the far side, nearer: 0.55 m behind the last and 0.55 m off
+// the axis. No spot in the band keeps clear of them; blocked a few centimetres short of it, the
+// robot went round them and back to it for good (240 s without moving 0.2 m). Already inside the
+// band behind the last, it now stands in line where it is, facing the last (facing the
+// bystander, it took them for the one in front and asked them).
+TEST_CASE("behaviour: blocked short of the spot, inside the band: in line from there, facing the last",
+          "[behavior][bystander]") {
+  for (const double facing : {0.9, -2.0}) {
+    INFO("bystander facing " << facing);
+    Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+    rig.people = {{{0.0, 0.0, 0.0}, 1}, {{-0.83, 0.0, 0.0}, 2}, {{-1.48, 0.0, 0.0}, 3}};
+    const TruePerson bystander{{-2.03, 0.55, facing}, 9};
+    rig.people.push_back(bystander);
+    rig.ranges = [](const Rig& r) { return legs_all_round(r.robot, r.people); };
+    rig.b.start(kPos, 0.0);
+    const WayIn w = run_into_line(rig, bystander.pose, 200.0);
+    const Vec2 last = position(rig.people[2].pose);
+    CHECK(rig.b.line().members.size() == 3);
+    CHECK(w.nearest_m > kContactM);
+    // Settled: in line behind the last, inside their band, facing them; nobody asked.
+    rig.run_until([] { return false; }, 30.0);
+    CHECK(rig.b.state() == State::kInLine);
+    const double d = norm(position(rig.robot) - last);
+    const Spacing band = chain_spacing(rig.b.personal_space(), rig.people[2].pose, rig.robot);
+    CHECK(d >= band.closest_m - 0.05);
+    CHECK(d <= band.farthest_m + 0.05);
+    CHECK(std::abs(wrap_angle(heading(position(rig.robot), last) - rig.robot.theta_rad)) < 0.3);
+    CHECK(rig.said.empty());
+  }
+}
+
 TEST_CASE("behaviour: someone unseen beside the way: the sonar keeps the robot off their body",
           "[behavior][bystander]") {
   for (const double y : {-1.95, -1.05}) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -24,6 +25,7 @@ constexpr double kTrackForgetS = 10.0;        // tracks not seen this long do no
 constexpr double kHeadApproachM = 0.9;         // an empty head is entered from this far behind it
 constexpr double kHeadApproachOffAxisRad = 0.5;  // ... when the robot stands further off the axis
 constexpr double kHeadBlockedM = 0.8;          // blocked further from an empty head: not queued there
+constexpr double kInBandMarginM = 0.1;  // blocked short of the spot: in line when this far inside the band
 
 // A goal remembered for something done once per goal (blocked, looked, backed off): the same
 // goal when within 0.3 m.
@@ -47,6 +49,12 @@ constexpr const char* kAskText = "Excuse me, are you in line?";
 constexpr double kPeekOutMaxS = 15.0;  // stepping aside to look past someone: give up after this
 
 double clamp_abs(double v, double m) { return std::clamp(v, -m, m); }
+
+std::string fixed2(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", v);
+  return b;
+}
 
 }  // namespace
 
@@ -301,6 +309,17 @@ Pose2 Behavior::clear_join(const JoinPlan& plan, const Person& last, double dir)
   return best;
 }
 
+bool Behavior::in_band_behind_last(const Pose2& X_MR) const {
+  if (view_.members.empty() || to_empty_head_) return false;
+  const Pose2& last = view_.members.back().pose;
+  const Vec2 r = position(X_MR), l = position(last);
+  // Behind them along the line: within 45 degrees of the way from them to the spot.
+  if (std::abs(wrap_angle(heading(l, r) - heading(l, position(goal_)))) > kPi / 4.0) return false;
+  const Spacing band = chain_spacing(ps_, last, Pose2{r.x_m, r.y_m, heading(r, l)});
+  const double d = norm(r - l);
+  return d >= band.closest_m + kInBandMarginM && d <= band.farthest_m - kInBandMarginM;
+}
+
 bool Behavior::left_is_off_line(const Pose2& X_MR) const {
   const Vec2 axis = unit(pos_.theta_rad);
   const Vec2 wl = to_world(X_MR, {0.3, 0.8}), wr = to_world(X_MR, {0.3, -0.8});
@@ -514,13 +533,17 @@ double Behavior::tracked_clearance_ahead_m(const Pose2& X_MR, double within_m) c
   return c;
 }
 
+double Behavior::round_radius_m() const {
+  return (cfg_.robot_radius_m + kTrackedBodyRadiusM + 0.06) / std::cos(kPi / 8.0);
+}
+
 std::vector<Pose2> Behavior::round_person(const Vec2& from, const Vec2& to, const Vec2& person,
                                           bool pass_left) const {
   // Waypoints on a circle round them, at most 45 degrees apart: the straight legs between them
   // stay outside the disc of kTrackedBodyRadiusM (a chord of 45 degrees dips to cos 22.5 = 0.92
   // of the circle's radius), from the robot's bearing to the target's. Passing them on the
   // robot's left is clockwise round them.
-  const double radius = (cfg_.robot_radius_m + kTrackedBodyRadiusM + 0.06) / std::cos(kPi / 8.0);
+  const double radius = round_radius_m();
   const double a0 = heading(person, from), a1 = heading(person, to);
   double sweep = wrap_angle(a1 - a0);
   if (pass_left && sweep > 0.0) sweep -= 2.0 * kPi;
@@ -913,7 +936,9 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
       c.v_mps = c.omega_radps = 0.0;
       return c;
     }
-    if (line_left_them && now_s - *front_still_since_s_ > cfg_.stall_s) {
+    // Asked, the answer is awaited even if the line ahead is no longer seen to have moved (the
+    // camera on the one in front loses those ahead; seed 10468 waited for good).
+    if (asked_s_ || (line_left_them && now_s - *front_still_since_s_ > cfg_.stall_s)) {
       if (!asked_s_) {
         asked_s_ = now_s;
         c.say = kAskText;
@@ -1062,6 +1087,23 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     } else {
       blocked_since_s_.reset();
     }
+    // Beyond the paper: blocked short of the spot, yet already standing where the one in front
+    // leaves room (inside their band, behind them): in line from here, as a person would. Else a
+    // spot that lies on a bystander's body is driven at for good, round them and back (seeds
+    // 10432, 10468: stuck 240 s a few tens of centimetres from it).
+    // It turns to face them first: in line, the one in front is whoever is ahead of the robot
+    // (facing the bystander who blocked it, it took them for the one in front, asked them, and
+    // went round the line's last person).
+    if (!cfg_.paper_mode && blocked_since_s_ && now_s - *blocked_since_s_ > 1.0 && state_ == State::kJoining &&
+        committed_ && !detour && in_band_behind_last(X_MR)) {
+      blocked_since_s_.reset();
+      const Vec2 l = position(view_.members.back().pose);
+      goal_ = Pose2{X_MR.x_m, X_MR.y_m, heading(position(X_MR), l)};
+      goal_final_heading_ = true;
+      view_.join_pose = goal_;
+      detail_ = "blocked short of the spot, inside the band behind the last: in line from here";
+      return d;
+    }
     if (!cfg_.paper_mode && blocked_since_s_ && now_s - *blocked_since_s_ > 1.0 && !blocker_track(X_MR) &&
         (state_ == State::kApproaching || state_ == State::kSearching || state_ == State::kJoining) &&
         !same_spot(backoff_goal_, position(target))) {
@@ -1142,7 +1184,10 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         bool pass_left = prefer_left;
         if ((prefer_left ? room_left : room_right) < kRoomM) pass_left = room_left > room_right;
         const std::vector<Pose2>& round = pass_left ? left_way : right_way;
-        std::erase_if(waypoints_, [&](const Pose2& q) { return norm(position(q) - blocker_M) < keep_off_m; });
+        // ... nor one of an earlier way round them (on their circle: blocked again and again from
+        // the same place, seed 10432 stacked six and stood for good).
+        const double stale_m = round_radius_m() + 0.05;
+        std::erase_if(waypoints_, [&](const Pose2& q) { return norm(position(q) - blocker_M) < stale_m; });
         waypoints_.insert(waypoints_.begin(), round.begin(), round.end());
         return d;
       }
@@ -1210,6 +1255,18 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
       break;
   }
   return d;
+}
+
+std::string Behavior::plan_summary() const {
+  std::string s = "goal (" + fixed2(goal_.x_m) + ", " + fixed2(goal_.y_m) + ")";
+  for (const Pose2& w : waypoints_) s += " via (" + fixed2(w.x_m) + ", " + fixed2(w.y_m) + ")";
+  s += phase_ == Phase::kLook ? "; looking" : "; driving";
+  if (blocked_) s += "; blocked";
+  if (blocked_since_s_) s += " since " + fixed2(*blocked_since_s_) + " s";
+  if (backoff_from_) s += "; backing off";
+  if (committed_) s += "; committed";
+  if (to_empty_head_) s += "; to an empty head";
+  return s;
 }
 
 // --- PoseHistory ---

@@ -175,6 +175,9 @@ class Behavior {
   const BehaviorConfig& config() const { return cfg_; }
   const PersonalSpace& personal_space() const { return ps_; }
   int replans() const { return replans_; }
+  // Where it is driving and why it may not (the goal, waypoints, phase, blocked, committed), for
+  // debug logs.
+  std::string plan_summary() const;
 
  private:
   enum class Phase : std::uint8_t { kDrive, kLook };
@@ -183,6 +186,8 @@ class Behavior {
   void evaluate(double now_s, const Pose2& X_MR);
   void head_approach(const Pose2& X_MR);  // a waypoint behind an empty head, when off its axis
   bool left_is_off_line(const Pose2& X_MR) const;  // stepping left leads further off the line's axis
+  // The robot stands behind the last of the line it joins, inside their closest..farthest band.
+  bool in_band_behind_last(const Pose2& X_MR) const;
   Pose2 side_step(const Pose2& X_MR) const;        // a waypoint 0.8 m aside, away from the line
   // Whether one of the people the robot is joining (the line's members) stands within 0.4 m.
   bool is_member(const Vec2& p_M) const;
@@ -206,6 +211,7 @@ class Behavior {
   // Waypoints from `from` round a person at `person` to `to`, outside their body with the
   // robot's radius, passing them on the robot's left or right.
   std::vector<Pose2> round_person(const Vec2& from, const Vec2& to, const Vec2& person, bool pass_left) const;
+  double round_radius_m() const;  // the circle of those waypoints round the person's centre
   double clearance_behind_m() const;
   // The nearest person tracked in the way ahead is not among the people being joined.
   bool blocker_off_line(const Pose2& X_MR, Vec2* where_M = nullptr) const;
