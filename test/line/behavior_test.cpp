@@ -709,6 +709,23 @@ TEST_CASE("behaviour in line: asks the one in front who stays still while the li
   }
 }
 
+// Seed 10468: asked, the one in front stays; meanwhile the one who had moved up ahead of them is
+// no longer seen (the camera on the one in front), so the line ahead no longer seems to move. The
+// answer is still awaited: not moving up after the question is the answer.
+TEST_CASE("behaviour in line: asked, the answer counts when the line ahead is lost from view",
+          "[behavior][bystander]") {
+  Rig rig = in_line_behind(3, false);
+  rig.run_until([] { return false; }, rig.b.config().front_reaction_s + 1.0);
+  rig.people[0].pose = {1.0, 2.0, 0.0};
+  rig.people[1].pose = {0.0, 0.7, 0.0};
+  REQUIRE(rig.run_until([&] { return !rig.said.empty(); }, 40.0));
+  rig.people[1].pose = {6.0, 6.0, 0.0};  // gone out of sight
+  rig.people[0].pose = {6.0, 7.0, 0.0};
+  REQUIRE(rig.run_until([&] { return rig.b.state() != State::kInLine; }, 30.0));
+  CHECK(rig.said.size() == 1);
+  CHECK(rig.b.detail() == "the person in front is not in line: joining behind the next");
+}
+
 TEST_CASE("behaviour in line: the one in front moving up with the line is not asked", "[behavior][bystander]") {
   // As above, but the one in front steps up too, in the same moment as the one ahead of them:
   // a person who moves with the line is in it, even if they leave a gap.
