@@ -476,6 +476,28 @@ TEST_CASE("behaviour: blocked short of the spot, inside the band: in line from t
   }
 }
 
+// Seed 10405: a bystander 1.6 m beside the line's last person, on the robot's side, right on its
+// way from the observation point down the line, too near for the camera (seen once, never twice).
+// Blocked, backed off, blocked again: the robot queued behind them, 1.5 m off the line. What blocks
+// the way clear of the line is gone round instead.
+TEST_CASE("behaviour: blocked twice by someone unseen clear of the line: goes round them, not in line behind them",
+          "[behavior][bystander]") {
+  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+  rig.people = {{{0.0, 0.0, 0.0}, 1}, {{-0.83, 0.0, 0.0}, 2}, {{-1.48, 0.0, 0.0}, 3}};
+  const TruePerson unseen{{-1.3, -1.55, kPi / 2}, 9};
+  rig.ranges = [unseen](const Rig& r) {
+    std::vector<TruePerson> all = r.people;
+    all.push_back(unseen);
+    return legs_all_round(r.robot, all);
+  };
+  rig.b.start(kPos, 0.0);
+  const WayIn w = run_into_line(rig, unseen.pose, 300.0);
+  CHECK(rig.b.line().members.size() == 3);
+  CHECK(rig.robot.x_m == Approx(-2.33).margin(0.25));
+  CHECK(std::abs(rig.robot.y_m) < 0.25);
+  CHECK(w.nearest_m > kContactM);
+}
+
 TEST_CASE("behaviour: someone unseen beside the way: the sonar keeps the robot off their body",
           "[behavior][bystander]") {
   for (const double y : {-1.95, -1.05}) {

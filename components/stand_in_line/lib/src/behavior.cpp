@@ -25,6 +25,9 @@ constexpr double kTrackForgetS = 10.0;        // tracks not seen this long do no
 constexpr double kHeadApproachM = 0.9;         // an empty head is entered from this far behind it
 constexpr double kHeadApproachOffAxisRad = 0.5;  // ... when the robot stands further off the axis
 constexpr double kHeadBlockedM = 0.8;          // blocked further from an empty head: not queued there
+constexpr double kOnLineM = 0.5;            // blocked: what stands this near the line is in it ...
+constexpr double kOnLineBeyondSpotM = 0.5;  // ... the line from the last person to the spot and this beyond
+constexpr int kMaxRoundsOffLine = 3;        // ways round something off the line, for one spot
 constexpr double kInBandMarginM = 0.1;  // blocked short of the spot: in line when this far inside the band
 
 // A goal remembered for something done once per goal (blocked, looked, backed off): the same
@@ -119,6 +122,7 @@ void Behavior::start(const Pose2& point_of_service, double now_s) {
   blocked_look_goal_.reset();
   looked_down_line_ = false;
   to_empty_head_ = false;
+  rounds_off_line_ = 0;
   backoff_from_.reset();
   backoff_goal_.reset();
   asked_s_.reset();
@@ -318,6 +322,19 @@ bool Behavior::in_band_behind_last(const Pose2& X_MR) const {
   const Spacing band = chain_spacing(ps_, last, Pose2{r.x_m, r.y_m, heading(r, l)});
   const double d = norm(r - l);
   return d >= band.closest_m + kInBandMarginM && d <= band.farthest_m - kInBandMarginM;
+}
+
+std::optional<Vec2> Behavior::blocker_off_the_line(const Pose2& X_MR) const {
+  const std::optional<Vec2> b_R = front_person_R(X_MR);
+  if (!b_R || view_.members.empty() || norm(*b_R) < 1e-6) return std::nullopt;
+  // Legs (or a sonar echo) seen: the body's centre lies a little beyond them.
+  const Vec2 b = to_world(X_MR, ((norm(*b_R) + kLegRadiusM) / norm(*b_R)) * *b_R);
+  // The line as the robot joins it: from the last person to the spot, and a little beyond.
+  const Vec2 l = position(view_.members.back().pose), g = position(goal_);
+  const Vec2 u = unit(heading(l, g));
+  const double t = std::clamp(dot(b - l, u), 0.0, norm(g - l) + kOnLineBeyondSpotM);
+  if (norm(b - (l + t * u)) < kOnLineM) return std::nullopt;
+  return b;
 }
 
 bool Behavior::left_is_off_line(const Pose2& X_MR) const {
@@ -948,7 +965,15 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
         for (Track& t : tracks_) {
           if (norm(position(t.person.pose) - f_M) < 0.6) t.bystander = true;
         }
-        // Behind the one ahead of them, or at the head when nobody is.
+        // Behind the one ahead of them, or at the head when nobody is. Asked, the one ahead may
+        // no longer be seen (out of the camera's view): the nearest known ahead, then.
+        if (!ahead) {
+          for (const Track& t : tracks_) {
+            const Vec2 p = position(t.person.pose);
+            if (!usable(t) || t.off_line || norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos) continue;
+            if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
+          }
+        }
         JoinPlan j;
         if (ahead) {
           j = join_behind(ps_, ahead->person, heading(position(ahead->person.pose), f_M), cfg_.join_fraction);
@@ -1198,6 +1223,9 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
       blocked_since_s_.reset();
       const bool again = same_spot(blocked_goal_, position(goal_));
       blocked_goal_ = position(goal_);
+      if (!again) rounds_off_line_ = 0;
+      std::optional<Vec2> off_line_M;  // what blocks, when it stands clear of the line
+      if (again && !to_empty_head_ && rounds_off_line_ < kMaxRoundsOffLine) off_line_M = blocker_off_the_line(X_MR);
       if (cfg_.paper_mode) {
         set_state(State::kInLine, "in line (blocked while entering)", now_s);
       } else if (again && to_empty_head_ && norm(position(goal_) - position(X_MR)) > kHeadBlockedM) {
@@ -1207,6 +1235,17 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         // them for good). Step round it and drive on.
         waypoints_.insert(waypoints_.begin(), side_step(X_MR));
         detail_ = "blocked on the way to the head: stepping round what blocks it";
+      } else if (off_line_M) {
+        // Beyond the paper: blocked again on the way to the spot, by something (someone too near
+        // for the camera) that stands clear of the line and of the spot: nobody to queue behind
+        // (seed 10405: a bystander 1.5 m beside the line, on the robot's way down it; the robot
+        // queued behind them, 1.5 m off the line). Round them, on the side away from the line, a
+        // few times for one spot.
+        ++rounds_off_line_;
+        const Vec2 to = detour ? position(waypoints_.front()) : position(goal_);
+        const std::vector<Pose2> round = round_person(position(X_MR), to, *off_line_M, left_is_off_line(X_MR));
+        waypoints_.insert(waypoints_.begin(), round.begin(), round.end());
+        detail_ = "blocked on the way by something off the line: going round it";
       } else if (again) {
         // Blocked on the way to the same spot after looking again: whoever blocks it stands in
         // line ahead (the look did not see them, e.g. hidden); follow them as the one in front.

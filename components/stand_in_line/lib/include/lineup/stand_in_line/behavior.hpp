@@ -188,6 +188,9 @@ class Behavior {
   bool left_is_off_line(const Pose2& X_MR) const;  // stepping left leads further off the line's axis
   // The robot stands behind the last of the line it joins, inside their closest..farthest band.
   bool in_band_behind_last(const Pose2& X_MR) const;
+  // What blocks the way ahead (legs or sonar), where it stands clear of the line being joined
+  // (the last person to the spot); nullopt when nothing is seen or it stands in the line.
+  std::optional<Vec2> blocker_off_the_line(const Pose2& X_MR) const;
   Pose2 side_step(const Pose2& X_MR) const;        // a waypoint 0.8 m aside, away from the line
   // Whether one of the people the robot is joining (the line's members) stands within 0.4 m.
   bool is_member(const Vec2& p_M) const;
@@ -275,6 +278,7 @@ class Behavior {
   std::string backoff_detail_;             // the detail before backing off, shown again after
   bool looked_down_line_ = false;          // nobody at the point of service: looked down the line
   bool to_empty_head_ = false;             // the goal is the head of a line with nobody seen in it
+  int rounds_off_line_ = 0;                // ways round something off the line, for the current spot
   std::optional<std::pair<Vec2, Vec2>> counter_M_;  // a point of the counter's face and its normal
   mutable bool blocked_ = false;  // the last drive_to stopped for an obstacle
   // In line: stepping aside to look past the one in front.
