@@ -350,6 +350,7 @@ class StandInLine final : public lineup::Component {
     if (ctx_->log().should_log(spdlog::level::debug) && now - last_plan_log_s_ >= 5.0) {
       last_plan_log_s_ = now;
       ctx_->log().debug("{}: {}", line::to_string(behavior_->state()), behavior_->plan_summary());
+      log_view(now, *X);
     }
   }
 

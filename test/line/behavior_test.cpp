@@ -49,6 +49,7 @@ struct Rig {
   std::vector<std::string> said;
   int frames = 0;
   std::function<RangePoints(const Rig&)> ranges;  // optional
+  std::function<std::vector<SeenPerson>(const Rig&)> phantoms;  // optional: false detections added
 
   Rig(BehaviorConfig cfg, Pose2 start, FakeDetectorConfig det = exact_detector())
       : b(cfg), robot(start), detector(det, 7) {}
@@ -72,7 +73,11 @@ struct Rig {
                   robot.y_m, robot.theta_rad, pan, v, w, b.detail().c_str());
     }
     if (++frames % 4 == 0) {
-      const auto seen = detector.detect(people, robot, pan);
+      auto seen = detector.detect(people, robot, pan);
+      if (phantoms) {
+        const auto more = phantoms(*this);
+        seen.insert(seen.end(), more.begin(), more.end());
+      }
       b.on_people(t, robot, pan, seen);
     }
   }
@@ -816,13 +821,17 @@ TEST_CASE("behaviour in line: behind a still bystander who hides the line, steps
   // first and in the camera's view from the robot's place in line: seen when the line was
   // ordered and not in it, they are not taken for the next one ahead (who would keep the robot
   // waiting as long as they stand still).
+  // And (seed 10311) with the stereo's phantom of the bystander, too near for it:
+  // reported 0.65 m beyond them on the same bearing, still, "ahead" in line (the robot waited
+  // behind them for good).
   struct Case {
     bool paper;
     bool side_bystander;
+    bool phantom = false;
   };
-  for (const Case k : {Case{false, false}, Case{true, false}, Case{false, true}}) {
+  for (const Case k : {Case{false, false}, Case{true, false}, Case{false, true}, Case{false, false, true}}) {
     const bool paper = k.paper;
-    INFO("paper_mode " << paper << ", side bystander " << k.side_bystander);
+    INFO("paper_mode " << paper << ", side bystander " << k.side_bystander << ", phantom " << k.phantom);
     BehaviorConfig cfg = mode(paper);
     cfg.stall_s = 5.0;
     cfg.peek_stall_s = 5.0;
@@ -842,6 +851,14 @@ TEST_CASE("behaviour in line: behind a still bystander who hides the line, steps
     REQUIRE(rig.b.line().members.size() == 4);  // the bystander taken for the fourth
     rig.run_until([] { return false; }, cfg.front_reaction_s + 1.0);
     rig.people.erase(rig.people.begin(), rig.people.begin() + 3);  // served and gone
+    if (k.phantom) {
+      rig.phantoms = [bystander](const Rig& r) {
+        const Vec2 cam = position(r.robot), b = position(bystander.pose);
+        if (norm(b - cam) > 1.0) return std::vector<SeenPerson>{};
+        const Vec2 p = b + 0.65 * unit(heading(cam, b));
+        return std::vector<SeenPerson>{{to_body(r.robot, p), wrap_angle(0.0 - r.robot.theta_rad), 0.9}};
+      };
+    }
     bool stepped_aside = false;
     const Pose2 place = rig.robot;
     rig.run_until(

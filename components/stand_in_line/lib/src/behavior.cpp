@@ -27,7 +27,11 @@ constexpr double kHeadApproachOffAxisRad = 0.5;  // ... when the robot stands fu
 constexpr double kHeadBlockedM = 0.8;          // blocked further from an empty head: not queued there
 constexpr double kOnLineM = 0.5;            // blocked: what stands this near the line is in it ...
 constexpr double kOnLineBeyondSpotM = 0.5;  // ... the line from the last person to the spot and this beyond
-constexpr int kMaxRoundsOffLine = 3;        // ways round something off the line, for one spot
+constexpr double kBeyondPosM = 0.3;  // further beyond the point of service (the counter's side): nobody in line
+constexpr int kMaxRoundsOffLine = 3;
+constexpr double kPhantomHalfWidthM = 0.15;  // a near body hides a person this far to each side of its centre
+constexpr double kPhantomBeyondM = 0.3;     // ... who stands at least this much further
+constexpr double kLegSpreadM = 0.1;         // a leg stands this far to the side of the body's centre        // ways round something off the line, for one spot
 constexpr double kInBandMarginM = 0.1;  // blocked short of the spot: in line when this far inside the band
 
 // A goal remembered for something done once per goal (blocked, looked, backed off): the same
@@ -115,6 +119,7 @@ void Behavior::start(const Pose2& point_of_service, double now_s) {
   view_ = {};
   waypoints_.clear();
   replans_ = 0;
+  phantoms_dropped_ = 0;
   people_ahead_ = 0;
   committed_ = false;
   counter_M_.reset();
@@ -175,9 +180,45 @@ void Behavior::on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad,
   if (state_ == State::kIdle || state_ == State::kCancelled || state_ == State::kFailed) return;
   last_people_s_ = std::max(last_people_s_, stamp_s);
   std::vector<bool> matched(tracks_.size(), false);
+  // Beyond the paper: legs the laser sees nearer than the camera sees people stand for a body
+  // that fills the camera's view there; a person "seen" straight behind it is that body itself,
+  // out of the stereo's depth range and matched at a wrong disparity (seed 10311: a bystander
+  // 0.87 m in front reported 0.65 m beyond them, a phantom "ahead" in line that never moved; the
+  // robot waited behind them for good).
+  // So does someone tracked there (the laser's fan is 30 degrees wide; stepping aside, the robot
+  // turns it off them).
+  struct NearBody {
+    Vec2 p_M;
+    double half_width_m;  // what it hides to each side of p_M
+  };
+  std::vector<NearBody> near;
+  if (!cfg_.paper_mode) {
+    if (ranges_.laser_valid) {
+      for (const Vec2& q : ranges_.laser_R) {
+        if (norm(q) < cfg_.camera_min_range_m) near.push_back({to_world(X_MR, q), kPhantomHalfWidthM - kLegSpreadM});
+      }
+    }
+    for (const Track& t : tracks_) {
+      const Vec2 q = position(t.person.pose);
+      if (t.hits >= 2 && norm(q - position(X_MR)) < cfg_.camera_min_range_m) near.push_back({q, kPhantomHalfWidthM});
+    }
+  }
+  auto behind_near_body = [&](const Vec2& p) {
+    const Vec2 cam = position(X_MR);
+    const double dp = norm(p - cam);
+    return std::any_of(near.begin(), near.end(), [&](const NearBody& b) {
+      const double dq = norm(b.p_M - cam);
+      return dp > dq + kPhantomBeyondM &&
+             std::abs(wrap_angle(heading(cam, p) - heading(cam, b.p_M))) < std::atan2(b.half_width_m, dq);
+    });
+  };
   for (const SeenPerson& s : people) {
     if (!std::isfinite(s.p_R.x_m) || !std::isfinite(s.p_R.y_m) || !std::isfinite(s.theta_R_rad)) continue;
     const Vec2 p = to_world(X_MR, s.p_R);
+    if (behind_near_body(p)) {
+      ++phantoms_dropped_;
+      continue;
+    }
     const double theta = wrap_angle(s.theta_R_rad + X_MR.theta_rad);
     std::optional<std::size_t> best;
     double best_d = kTrackGateM;
@@ -325,10 +366,18 @@ bool Behavior::in_band_behind_last(const Pose2& X_MR) const {
 }
 
 std::optional<Vec2> Behavior::blocker_off_the_line(const Pose2& X_MR) const {
+  if (view_.members.empty()) return std::nullopt;
+  // Legs (or a sonar echo) seen: the body's centre lies a little beyond them. Else someone
+  // tracked in the way, else (blocked by what the corridor check saw) just ahead.
   const std::optional<Vec2> b_R = front_person_R(X_MR);
-  if (!b_R || view_.members.empty() || norm(*b_R) < 1e-6) return std::nullopt;
-  // Legs (or a sonar echo) seen: the body's centre lies a little beyond them.
-  const Vec2 b = to_world(X_MR, ((norm(*b_R) + kLegRadiusM) / norm(*b_R)) * *b_R);
+  Vec2 b;
+  if (b_R && norm(*b_R) > 1e-6) {
+    b = to_world(X_MR, ((norm(*b_R) + kLegRadiusM) / norm(*b_R)) * *b_R);
+  } else if (const Track* t = blocker_track(X_MR)) {
+    b = position(t->person.pose);
+  } else {
+    b = to_world(X_MR, {cfg_.robot_radius_m + kTrackedBodyRadiusM, 0.0});
+  }
   // The line as the robot joins it: from the last person to the spot, and a little beyond.
   const Vec2 l = position(view_.members.back().pose), g = position(goal_);
   const Vec2 u = unit(heading(l, g));
@@ -745,7 +794,7 @@ bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& 
   for (const Track& t : tracks_) {
     if (!usable(t) || t.off_line || now_s - t.last_seen_s > 3.0) continue;
     const Vec2 p = position(t.person.pose);
-    if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos) continue;
+    if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos || !on_line_side(p)) continue;
     if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
   }
   if (ahead_out) *ahead_out = ahead;
@@ -758,6 +807,10 @@ bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& 
   // point of service can be seen past them: straight behind someone, whoever stands ahead of
   // them is hidden, and not seen is not gone (seed 6020: a line of four, straight).
   return !hides(position(X_MR), f_M, position(pos_)) && beyond_head(f_to_pos);
+}
+
+bool Behavior::on_line_side(const Vec2& p_M) const {
+  return dot(p_M - position(pos_), unit(pos_.theta_rad)) > -kBeyondPosM;
 }
 
 bool Behavior::beyond_head(double to_pos_m) const {
@@ -871,7 +924,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
       if (!usable(t) || now_s - t.last_seen_s > 5.0) continue;
       const Vec2 p = position(t.person.pose);
       const double d = norm(p - position(X_MR));
-      if (norm(p - position(pos_)) < to_pos - 0.3 && d < best_d) {
+      if (norm(p - position(pos_)) < to_pos - 0.3 && on_line_side(p) && d < best_d) {
         best_d = d;
         const Vec2 stop = p + ps_.radius_m(0.0) * unit(heading(p, position(X_MR)));
         target = {stop.x_m, stop.y_m, 0.0};
@@ -970,7 +1023,10 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
         if (!ahead) {
           for (const Track& t : tracks_) {
             const Vec2 p = position(t.person.pose);
-            if (!usable(t) || t.off_line || norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos) continue;
+            if (!usable(t) || t.off_line || norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos ||
+                !on_line_side(p)) {
+              continue;
+            }
             if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
           }
         }
@@ -1003,7 +1059,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
   for (const Track& t : tracks_) {
     if (!usable(t) || t.off_line || now_s - t.last_seen_s > 2.0) continue;
     const Vec2 p = position(t.person.pose);
-    if (norm(p - f_M) > 0.4 && norm(p - position(pos_)) < norm(f_M - position(pos_))) ++ahead_count;
+    if (norm(p - f_M) > 0.4 && norm(p - position(pos_)) < norm(f_M - position(pos_)) && on_line_side(p)) ++ahead_count;
   }
   people_ahead_ = ahead_count;
   return c;
@@ -1242,7 +1298,10 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         // queued behind them, 1.5 m off the line). Round them, on the side away from the line, a
         // few times for one spot.
         ++rounds_off_line_;
-        const Vec2 to = detour ? position(waypoints_.front()) : position(goal_);
+        // No waypoint left near them (one beyond them sent the robot right round them).
+        const double stale_m = round_radius_m() + 0.05;
+        std::erase_if(waypoints_, [&](const Pose2& q) { return norm(position(q) - *off_line_M) < stale_m; });
+        const Vec2 to = waypoints_.empty() ? position(goal_) : position(waypoints_.front());
         const std::vector<Pose2> round = round_person(position(X_MR), to, *off_line_M, left_is_off_line(X_MR));
         waypoints_.insert(waypoints_.begin(), round.begin(), round.end());
         detail_ = "blocked on the way by something off the line: going round it";
@@ -1305,6 +1364,7 @@ std::string Behavior::plan_summary() const {
   if (backoff_from_) s += "; backing off";
   if (committed_) s += "; committed";
   if (to_empty_head_) s += "; to an empty head";
+  if (phantoms_dropped_ > 0) s += "; " + std::to_string(phantoms_dropped_) + " detections behind near legs dropped";
   return s;
 }
 

@@ -175,6 +175,8 @@ class Behavior {
   const BehaviorConfig& config() const { return cfg_; }
   const PersonalSpace& personal_space() const { return ps_; }
   int replans() const { return replans_; }
+  // Detections dropped as seen straight behind legs nearer than the camera sees people.
+  int phantoms_dropped() const { return phantoms_dropped_; }
   // Where it is driving and why it may not (the goal, waypoints, phase, blocked, committed), for
   // debug logs.
   std::string plan_summary() const;
@@ -230,6 +232,9 @@ class Behavior {
                  const Track** ahead_out) const;
   // Whoever stands this far from the point of service is not at the head of the line.
   bool beyond_head(double to_pos_m) const;
+  // Whether p_M stands on the line's side of the point of service (not behind the counter, where
+  // the attendant stands).
+  bool on_line_side(const Vec2& p_M) const;
   Command peek_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command c);
   // A look in progress: points the head at look_target_; true (and the drive phase again) once
   // look_frames people messages came after the head settled, or look_timeout_s passed.
@@ -262,6 +267,7 @@ class Behavior {
   bool bumped_ = false;
   int people_ahead_ = 0;
   int replans_ = 0;
+  int phantoms_dropped_ = 0;
   double last_pan_ = 0.0;
   double last_people_s_ = -1e9;  // stamp of the latest people message
   bool have_pose_ = false;
