@@ -28,10 +28,10 @@ constexpr double kHeadBlockedM = 0.8;          // blocked further from an empty 
 constexpr double kOnLineM = 0.5;            // blocked: what stands this near the line is in it ...
 constexpr double kOnLineBeyondSpotM = 0.5;  // ... the line from the last person to the spot and this beyond
 constexpr double kBeyondPosM = 0.3;  // further beyond the point of service (the counter's side): nobody in line
-constexpr int kMaxRoundsOffLine = 3;
+constexpr int kMaxRoundsOffLine = 3;        // ways round something off the line, for one spot
 constexpr double kPhantomHalfWidthM = 0.15;  // a near body hides a person this far to each side of its centre
-constexpr double kPhantomBeyondM = 0.3;     // ... who stands at least this much further
-constexpr double kLegSpreadM = 0.1;         // a leg stands this far to the side of the body's centre        // ways round something off the line, for one spot
+constexpr double kPhantomBeyondM = 0.3;      // ... who stands at least this much further
+constexpr double kLegSpreadM = 0.1;          // a leg stands this far to the side of the body's centre
 constexpr double kInBandMarginM = 0.1;  // blocked short of the spot: in line when this far inside the band
 
 // A goal remembered for something done once per goal (blocked, looked, backed off): the same
@@ -184,9 +184,8 @@ void Behavior::on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad,
   // that fills the camera's view there; a person "seen" straight behind it is that body itself,
   // out of the stereo's depth range and matched at a wrong disparity (seed 10311: a bystander
   // 0.87 m in front reported 0.65 m beyond them, a phantom "ahead" in line that never moved; the
-  // robot waited behind them for good).
-  // So does someone tracked there (the laser's fan is 30 degrees wide; stepping aside, the robot
-  // turns it off them).
+  // robot waited behind them for good). So does someone tracked there (the laser's fan is 30
+  // degrees wide; stepping aside, the robot turns it off them).
   struct NearBody {
     Vec2 p_M;
     double half_width_m;  // what it hides to each side of p_M
