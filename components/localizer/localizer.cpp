@@ -7,7 +7,7 @@
 // | base/sonar       | in  | msg::SonarRing       | sensor | 10 Hz (sim)                  | m; +inf = no echo; NaN / unfired ignored |
 // | base/laser       | in  | msg::LaserStripeScan | sensor | 10 Hz (sim)                  | m; +inf = no return |
 // | nav/initial_pose | in  | msg::PoseEstimate    | event  | on demand                    | frame "map"; re-initialises around it (covariance: spread) |
-// | nav/pose         | out | msg::PoseEstimate    | state  | pose_rate_hz (20), from odom | X_MB = X_MO * X_OB(newest odom), frame "map"; covariance, confidence, localized |
+// | nav/pose         | out | msg::PoseEstimate    | state  | pose_rate_hz (20), from odom | X_MB = X_MO * X_OB(newest odom), frame "map" (X_MO held while lost); covariance, confidence, localized |
 // | nav/map_odom     | out | msg::PoseEstimate    | state  | at every filter update       | X_MO, the map -> odom correction, frame "map" |
 //
 // The filter updates when the odometry moved update_min_distance_m / update_min_angle_deg since
@@ -100,6 +100,9 @@ class Localizer final : public lineup::Component {
                                                   "... and a mean beam likelihood above this");
     use_sonar_ = p.get<bool>("use_sonar", true, "weigh particles with the sonar ring");
     use_laser_ = p.get<bool>("use_laser", true, "weigh particles with the laser stripe");
+    hold_when_lost_ = p.get<bool>("hold_when_lost", true,
+                                  "while not localized, keep the last localized map -> odom correction "
+                                  "(the pose follows the odometry) instead of the particles' mean");
     mp.sonar.sigma_m = p.get_in_range<double>("sonar_sigma_m", mp.sonar.sigma_m, 0.01, 2.0, "sonar field sigma, m");
     mp.sonar.cap_range_m = p.get_in_range<double>("sonar_cap_m", mp.sonar.cap_range_m, 0.5, 20.0,
                                                   "sonar readings beyond this count as no echo, m");
@@ -209,7 +212,7 @@ class Localizer final : public lineup::Component {
     if (!mcl_->initialized()) return;
     if (pose_period_ns_ > 0 && last_pose_ns_ && stamp - *last_pose_ns_ < pose_period_ns_) return;
     last_pose_ns_ = stamp;
-    publish(pose_pub_, pose_seq_, geom::compose(mcl_->X_MO(), X_OB), stamp);
+    publish(pose_pub_, pose_seq_, geom::compose(correction(), X_OB), stamp);
   }
 
   void on_sonar(const msg::SonarRing& m) {
@@ -332,7 +335,8 @@ class Localizer final : public lineup::Component {
     publish_correction(t_ns);
   }
 
-  void publish_correction(std::int64_t stamp_ns) { publish(correction_pub_, correction_seq_, mcl_->X_MO(), stamp_ns); }
+  Pose2 correction() const { return hold_when_lost_ ? mcl_->X_MO_held() : mcl_->X_MO(); }
+  void publish_correction(std::int64_t stamp_ns) { publish(correction_pub_, correction_seq_, correction(), stamp_ns); }
 
   void publish(lineup::Publisher<msg::PoseEstimate>& pub, std::uint64_t& seq, const Pose2& pose, std::int64_t stamp_ns) {
     const auto& e = mcl_->estimate();
@@ -365,6 +369,7 @@ class Localizer final : public lineup::Component {
   std::uint64_t dropped_ = 0;
   double update_ms_total_ = 0.0;
   bool was_localized_ = false;
+  bool hold_when_lost_ = true;
   lineup::Publisher<msg::PoseEstimate> pose_pub_, correction_pub_;
   lineup::Subscription odom_sub_, sonar_sub_, laser_sub_, init_sub_;
 };

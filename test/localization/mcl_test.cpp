@@ -241,6 +241,37 @@ TEST_CASE("a kidnapping is detected: the estimate is no longer localized, with a
   CHECK(drive.mcl.estimate().confidence < 0.5);
 }
 
+// While not localized, the correction to publish is the last localized one: the pose follows the
+// odometry from the last good fix, not the mean of a cloud that has lost the robot.
+TEST_CASE("lost: the held correction is the last localized one, the pose follows the odometry") {
+  Drive drive({2.0, 1.5, 0.0}, {}, 7);
+  drive.mcl.initialize({2.0, 1.5, 0.0}, 0.2, 5.0 * kDeg, drive.odom);
+  CHECK(position_error(lineup::geom::compose(drive.mcl.X_MO_held(), drive.odom), drive.pose()) < 1e-9);
+  for (int i = 0; i < 150; ++i) drive.step(0.02, 0.0);
+  REQUIRE(drive.mcl.estimate().localized);
+  Pose2 held = drive.mcl.X_MO();
+  CHECK(position_error(drive.mcl.X_MO_held(), held) < 1e-12);
+  // Carried elsewhere with no odometry of it, then turned in place: lost (a few updates later).
+  drive.truth = {11.5, 4.2, -2.0};
+  bool lost = false;
+  for (int i = 0; i < 240 && !lost; ++i) {
+    drive.step(0.0, 3.0 * kDeg);
+    lost = !drive.mcl.estimate().localized;
+    if (!lost) held = drive.mcl.X_MO();
+  }
+  REQUIRE(lost);
+  // Held: exactly the last localized correction, however the cloud's mean moves meanwhile.
+  for (int i = 0; i < 20 && !drive.mcl.estimate().localized; ++i) {
+    drive.step(0.0, 3.0 * kDeg);
+    if (drive.mcl.estimate().localized) break;
+    CHECK(position_error(drive.mcl.X_MO_held(), held) < 1e-12);
+    CHECK(heading_error(drive.mcl.X_MO_held(), held) < 1e-12);
+  }
+  // A new start forgets it.
+  drive.mcl.initialize({11.5, 4.2, -2.0}, 0.2, 5.0 * kDeg, drive.odom);
+  CHECK(position_error(drive.mcl.X_MO_held(), drive.mcl.X_MO()) < 1e-12);
+}
+
 TEST_CASE("bad parameters are refused naming the field") {
   const auto map = lineup::test::corridor_map();
   loc::MclParams p;

@@ -147,6 +147,7 @@ void Mcl::initialize(const Pose2& X_MB, double spread_m, double spread_rad, cons
   initialized_ = true;
   updated_ = false;
   w_slow_ = w_fast_ = fit_ = 0.0;
+  localized_X_MO_.reset();  // a new prior: nothing to hold
   refresh_estimate();
 }
 
@@ -158,6 +159,7 @@ void Mcl::initialize_global(const Pose2& X_OB) {
   initialized_ = true;
   updated_ = false;
   w_slow_ = w_fast_ = fit_ = 0.0;
+  localized_X_MO_.reset();  // a new prior: nothing to hold
   refresh_estimate();
 }
 
@@ -170,6 +172,10 @@ bool Mcl::update_due(const Pose2& X_OB) const {
 }
 
 Pose2 Mcl::X_MO() const { return geom::compose(estimate_.X_MB, geom::inverse(odom_at_update_)); }
+
+Pose2 Mcl::X_MO_held() const {
+  return !estimate_.localized && localized_X_MO_ ? *localized_X_MO_ : X_MO();
+}
 
 void Mcl::motion(const Pose2& from, const Pose2& to) {
   const double dx = to.x_m - from.x_m;
@@ -357,6 +363,7 @@ void Mcl::refresh_estimate() {
   }
   e.localized = e.reason.empty();
   estimate_ = e;
+  if (e.localized) localized_X_MO_ = X_MO();
 }
 
 }  // namespace lineup::localizer

@@ -156,6 +156,12 @@ class Mcl {
   // The map -> odometry correction of the last update: X_MO = X_MB * X_OB^-1, so that
   // X_MB(now) = X_MO * X_OB(now) between updates.
   Pose2 X_MO() const;
+  // The correction to publish: X_MO() while localized; while not, the one of the last localized
+  // update (the pose then follows the odometry from the last good fix instead of the mean of a
+  // spread or wrong particle cloud: people round the robot hide the walls, the fit drops, and
+  // injected particles pulled the mean 2.4 m along the line in seed 10305 of the trials). Before
+  // the first localized update: X_MO().
+  Pose2 X_MO_held() const;
   const std::vector<Particle>& particles() const { return particles_; }
   std::vector<Particle>& mutable_particles() { return particles_; }
   const MclParams& params() const { return params_; }
@@ -182,6 +188,7 @@ class Mcl {
   double w_fast_ = 0.0;
   double fit_ = 0.0;  // short-term average of the posterior fit (the estimate's)
   Estimate estimate_;
+  std::optional<Pose2> localized_X_MO_;  // X_MO of the last localized update (X_MO_held)
   std::uint64_t updates_ = 0;
 };
 
