@@ -788,14 +788,8 @@ Command Behavior::drive_to(const Pose2& X_MR, const Pose2& goal, bool final_head
 bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& X_MR, double now_s,
                          const Track** ahead_out) const {
   // Has the line ahead moved on while the one in front (at f_M) stayed? Seen from X_MR.
-  const Track* ahead = nullptr;
+  const Track* ahead = nearest_ahead(f_M, now_s - 3.0);
   const double f_to_pos = norm(f_M - position(pos_));
-  for (const Track& t : tracks_) {
-    if (!usable(t) || t.off_line || now_s - t.last_seen_s > 3.0) continue;
-    const Vec2 p = position(t.person.pose);
-    if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos || !on_line_side(p)) continue;
-    if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
-  }
   if (ahead_out) *ahead_out = ahead;
   if (ahead) {
     if (ahead->last_moved_s <= *front_still_since_s_ + cfg_.front_reaction_s) return false;
@@ -806,6 +800,18 @@ bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& 
   // point of service can be seen past them: straight behind someone, whoever stands ahead of
   // them is hidden, and not seen is not gone (seed 6020: a line of four, straight).
   return !hides(position(X_MR), f_M, position(pos_)) && beyond_head(f_to_pos);
+}
+
+const Track* Behavior::nearest_ahead(const Vec2& f_M, double seen_since_s) const {
+  const Track* ahead = nullptr;
+  const double f_to_pos = norm(f_M - position(pos_));
+  for (const Track& t : tracks_) {
+    if (!usable(t) || t.off_line || t.last_seen_s < seen_since_s) continue;
+    const Vec2 p = position(t.person.pose);
+    if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos || !on_line_side(p)) continue;
+    if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
+  }
+  return ahead;
 }
 
 bool Behavior::on_line_side(const Vec2& p_M) const {
@@ -1019,16 +1025,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
         }
         // Behind the one ahead of them, or at the head when nobody is. Asked, the one ahead may
         // no longer be seen (out of the camera's view): the nearest known ahead, then.
-        if (!ahead) {
-          for (const Track& t : tracks_) {
-            const Vec2 p = position(t.person.pose);
-            if (!usable(t) || t.off_line || norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos ||
-                !on_line_side(p)) {
-              continue;
-            }
-            if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
-          }
-        }
+        if (!ahead) ahead = nearest_ahead(f_M, -kInf);
         JoinPlan j;
         if (ahead) {
           j = join_behind(ps_, ahead->person, heading(position(ahead->person.pose), f_M), cfg_.join_fraction);

@@ -235,6 +235,9 @@ class Behavior {
   // Whether p_M stands on the line's side of the point of service (not behind the counter, where
   // the attendant stands).
   bool on_line_side(const Vec2& p_M) const;
+  // The nearest person tracked ahead of the one in front (at f_M; in the line, nearer the point of
+  // service, on its side), seen at or after seen_since_s; nullptr when none.
+  const Track* nearest_ahead(const Vec2& f_M, double seen_since_s) const;
   Command peek_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command c);
   // A look in progress: points the head at look_target_; true (and the drive phase again) once
   // look_frames people messages came after the head settled, or look_timeout_s passed.
