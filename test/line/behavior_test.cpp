@@ -828,10 +828,15 @@ TEST_CASE("behaviour in line: behind a still bystander who hides the line, steps
     bool paper;
     bool side_bystander;
     bool phantom = false;
+    bool aside_later = false;
   };
-  for (const Case k : {Case{false, false}, Case{true, false}, Case{false, true}, Case{false, false, true}}) {
+  // And (seed 10805) with someone first seen once the line has gone, still, 2 m to the side of the
+  // way from the bystander to the point of service and a little nearer it: not the one ahead.
+  for (const Case k : {Case{false, false}, Case{true, false}, Case{false, true}, Case{false, false, true},
+                       Case{false, false, false, true}}) {
     const bool paper = k.paper;
-    INFO("paper_mode " << paper << ", side bystander " << k.side_bystander << ", phantom " << k.phantom);
+    INFO("paper_mode " << paper << ", side bystander " << k.side_bystander << ", phantom " << k.phantom
+                       << ", aside later " << k.aside_later);
     BehaviorConfig cfg = mode(paper);
     cfg.stall_s = 5.0;
     cfg.peek_stall_s = 5.0;
@@ -851,6 +856,11 @@ TEST_CASE("behaviour in line: behind a still bystander who hides the line, steps
     REQUIRE(rig.b.line().members.size() == 4);  // the bystander taken for the fourth
     rig.run_until([] { return false; }, cfg.front_reaction_s + 1.0);
     rig.people.erase(rig.people.begin(), rig.people.begin() + 3);  // served and gone
+    if (k.aside_later) {
+      rig.phantoms = [](const Rig& r) {
+        return std::vector<SeenPerson>{{to_body(r.robot, {-1.0, -1.75}), wrap_angle(kPi / 2 - r.robot.theta_rad), 0.9}};
+      };
+    }
     if (k.phantom) {
       rig.phantoms = [bystander](const Rig& r) {
         const Vec2 cam = position(r.robot), b = position(bystander.pose);

@@ -28,6 +28,7 @@ constexpr double kHeadBlockedM = 0.8;          // blocked further from an empty 
 constexpr double kOnLineM = 0.5;            // blocked: what stands this near the line is in it ...
 constexpr double kOnLineBeyondSpotM = 0.5;  // ... the line from the last person to the spot and this beyond
 constexpr double kBeyondPosM = 0.3;  // further beyond the point of service (the counter's side): nobody in line
+constexpr double kAheadLateralM = 1.2;  // someone ahead in line stands this near the way to the point of service
 constexpr int kMaxRoundsOffLine = 3;        // ways round something off the line, for one spot
 constexpr double kPhantomHalfWidthM = 0.15;  // a near body hides a person this far to each side of its centre
 constexpr double kPhantomBeyondM = 0.3;      // ... who stands at least this much further
@@ -805,10 +806,15 @@ bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& 
 const Track* Behavior::nearest_ahead(const Vec2& f_M, double seen_since_s) const {
   const Track* ahead = nullptr;
   const double f_to_pos = norm(f_M - position(pos_));
+  const Vec2 u = f_to_pos > 1e-6 ? (1.0 / f_to_pos) * (position(pos_) - f_M) : unit(pos_.theta_rad + kPi);
   for (const Track& t : tracks_) {
     if (!usable(t) || t.off_line || t.last_seen_s < seen_since_s) continue;
     const Vec2 p = position(t.person.pose);
     if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos || !on_line_side(p)) continue;
+    // Along the way from them to the point of service, not far beside it (seed 10805: the side
+    // bystander, 2.4 m off that way and a centimetre nearer the point of service, first seen after
+    // the line was ordered, was "the one ahead"; still, they kept the robot waiting for good).
+    if (std::abs(cross(u, p - f_M)) > kAheadLateralM) continue;
     if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
   }
   return ahead;
