@@ -8,7 +8,7 @@
 // | base/laser       | in  | msg::LaserStripeScan | sensor | 10 Hz (sim)                  | m; +inf = no return |
 // | nav/initial_pose | in  | msg::PoseEstimate    | event  | on demand                    | frame "map"; re-initialises around it (covariance: spread) |
 // | nav/pose         | out | msg::PoseEstimate    | state  | pose_rate_hz (20), from odom | X_MB = X_MO * X_OB(newest odom), frame "map" (X_MO held while lost); covariance, confidence, localized |
-// | nav/map_odom     | out | msg::PoseEstimate    | state  | at every filter update       | X_MO, the map -> odom correction, frame "map" |
+// | nav/map_odom     | out | msg::PoseEstimate    | state  | at every filter update       | X_MO, the map -> odom correction, frame "map" (held while lost) |
 //
 // The filter updates when the odometry moved update_min_distance_m / update_min_angle_deg since
 // the last update, with the newest sonar sweep and laser scan (paired when their stamps are

@@ -812,7 +812,7 @@ const Track* Behavior::nearest_ahead(const Vec2& f_M, double seen_since_s) const
     const Vec2 p = position(t.person.pose);
     if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos || !on_line_side(p)) continue;
     // Along the way from them to the point of service, not far beside it (seed 10805: the side
-    // bystander, 2.4 m off that way and a centimetre nearer the point of service, first seen after
+    // bystander, 2.3 m off that way and 2 cm nearer the point of service than them, first seen after
     // the line was ordered, was "the one ahead"; still, they kept the robot waiting for good).
     if (std::abs(cross(u, p - f_M)) > kAheadLateralM) continue;
     if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
