@@ -46,12 +46,14 @@ bool usable(const Track& t) { return t.hits >= 2 && !t.bystander; }
 constexpr double kOccluderHalfWidthM = 0.35;  // a person hides what is behind them this far to each side
 constexpr double kOccluderGapM = 0.25;        // ... when nearer the camera by at least this
 
-// Whether someone standing at `q` hides the point `p` from a camera at `cam`.
-bool hides(const Vec2& cam, const Vec2& q, const Vec2& p) {
+// Whether someone standing at `q` hides the point `p` from a camera at `cam`: `p` lies at least
+// gap_m further, within half_width_m of q's bearing (as seen at q's distance).
+bool hides(const Vec2& cam, const Vec2& q, const Vec2& p, double half_width_m = kOccluderHalfWidthM,
+           double gap_m = kOccluderGapM) {
   const double d = norm(p - cam);
   const double dq = norm(q - cam);
-  if (dq >= d - kOccluderGapM || dq < 0.1) return false;
-  return std::abs(wrap_angle(heading(cam, q) - heading(cam, p))) < std::atan2(kOccluderHalfWidthM, dq);
+  if (dq >= d - gap_m || dq < 0.1) return false;
+  return std::abs(wrap_angle(heading(cam, q) - heading(cam, p))) < std::atan2(half_width_m, dq);
 }
 constexpr const char* kAskText = "Excuse me, are you in line?";
 constexpr double kPeekOutMaxS = 15.0;  // stepping aside to look past someone: give up after this
@@ -187,30 +189,25 @@ void Behavior::on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad,
   // 0.87 m in front reported 0.65 m beyond them, a phantom "ahead" in line that never moved; the
   // robot waited behind them for good). So does someone tracked there (the laser's fan is 30
   // degrees wide; stepping aside, the robot turns it off them).
-  struct NearBody {
-    Vec2 p_M;
-    double half_width_m;  // what it hides to each side of p_M
-  };
-  std::vector<NearBody> near;
-  if (!cfg_.paper_mode) {
-    if (ranges_.laser_valid) {
-      for (const Vec2& q : ranges_.laser_R) {
-        if (norm(q) < cfg_.camera_min_range_m) near.push_back({to_world(X_MR, q), kPhantomHalfWidthM - kLegSpreadM});
-      }
-    }
-    for (const Track& t : tracks_) {
-      const Vec2 q = position(t.person.pose);
-      if (t.hits >= 2 && norm(q - position(X_MR)) < cfg_.camera_min_range_m) near.push_back({q, kPhantomHalfWidthM});
+  const Vec2 cam = position(X_MR);
+  std::vector<Vec2> near_tracks_M;  // tracked nearer than the camera sees people
+  for (const Track& t : tracks_) {
+    const Vec2 q = position(t.person.pose);
+    if (t.hits >= 2 && norm(q - cam) < cfg_.camera_min_range_m) near_tracks_M.push_back(q);
+  }
+  std::vector<Vec2> near_legs_M;
+  if (!cfg_.paper_mode && ranges_.laser_valid) {
+    for (const Vec2& q : ranges_.laser_R) {
+      if (norm(q) < cfg_.camera_min_range_m) near_legs_M.push_back(to_world(X_MR, q));
     }
   }
   auto behind_near_body = [&](const Vec2& p) {
-    const Vec2 cam = position(X_MR);
-    const double dp = norm(p - cam);
-    return std::any_of(near.begin(), near.end(), [&](const NearBody& b) {
-      const double dq = norm(b.p_M - cam);
-      return dp > dq + kPhantomBeyondM &&
-             std::abs(wrap_angle(heading(cam, p) - heading(cam, b.p_M))) < std::atan2(b.half_width_m, dq);
-    });
+    if (cfg_.paper_mode) return false;
+    auto behind = [&](const std::vector<Vec2>& bodies, double half_width_m) {
+      return std::any_of(bodies.begin(), bodies.end(),
+                         [&](const Vec2& q) { return hides(cam, q, p, half_width_m, kPhantomBeyondM); });
+    };
+    return behind(near_legs_M, kPhantomHalfWidthM - kLegSpreadM) || behind(near_tracks_M, kPhantomHalfWidthM);
   };
   for (const SeenPerson& s : people) {
     if (!std::isfinite(s.p_R.x_m) || !std::isfinite(s.p_R.y_m) || !std::isfinite(s.theta_R_rad)) continue;
@@ -268,14 +265,10 @@ void Behavior::on_people(double stamp_s, const Pose2& X_MR, double head_pan_rad,
   for (const SeenPerson& s : people) {
     if (std::isfinite(s.p_R.x_m) && std::isfinite(s.p_R.y_m)) seen_M.push_back(to_world(X_MR, s.p_R));
   }
-  const Vec2 cam = position(X_MR);
   // Someone tracked nearer than the camera sees people (beside the robot) hides what stands
   // behind them too, unseen themselves (seed 10032: a bystander 0.7 m in front hid the point of
   // service; its customer, taken for gone, left "nobody at the point of service").
-  for (const Track& t : tracks_) {
-    const Vec2 p = position(t.person.pose);
-    if (t.hits >= 2 && norm(p - cam) < cfg_.camera_min_range_m) seen_M.push_back(p);
-  }
+  seen_M.insert(seen_M.end(), near_tracks_M.begin(), near_tracks_M.end());
   auto hidden = [&](const Vec2& p) {
     return std::any_of(seen_M.begin(), seen_M.end(), [&](const Vec2& q) { return hides(cam, q, p); });
   };
@@ -603,6 +596,11 @@ double Behavior::round_radius_m() const {
   return (cfg_.robot_radius_m + kTrackedBodyRadiusM + 0.06) / std::cos(kPi / 8.0);
 }
 
+void Behavior::drop_waypoints_round(const Vec2& person_M) {
+  const double stale_m = round_radius_m() + 0.05;
+  std::erase_if(waypoints_, [&](const Pose2& q) { return norm(position(q) - person_M) < stale_m; });
+}
+
 std::vector<Pose2> Behavior::round_person(const Vec2& from, const Vec2& to, const Vec2& person,
                                           bool pass_left) const {
   // Waypoints on a circle round them, at most 45 degrees apart: the straight legs between them
@@ -803,18 +801,23 @@ bool Behavior::line_left(const Vec2& f_M, const Pose2& front_pose, const Pose2& 
   return !hides(position(X_MR), f_M, position(pos_)) && beyond_head(f_to_pos);
 }
 
+bool Behavior::ahead_of(const Track& t, const Vec2& f_M) const {
+  if (!usable(t) || t.off_line) return false;
+  const Vec2 p = position(t.person.pose);
+  const double f_to_pos = norm(f_M - position(pos_));
+  if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos || !on_line_side(p)) return false;
+  // Along the way from them to the point of service, not far beside it (seed 10805: the side
+  // bystander, 2.3 m off that way and 2 cm nearer the point of service than them, first seen after
+  // the line was ordered, was "the one ahead"; still, they kept the robot waiting for good).
+  const Vec2 u = f_to_pos > 1e-6 ? (1.0 / f_to_pos) * (position(pos_) - f_M) : unit(pos_.theta_rad + kPi);
+  return std::abs(cross(u, p - f_M)) <= kAheadLateralM;
+}
+
 const Track* Behavior::nearest_ahead(const Vec2& f_M, double seen_since_s) const {
   const Track* ahead = nullptr;
-  const double f_to_pos = norm(f_M - position(pos_));
-  const Vec2 u = f_to_pos > 1e-6 ? (1.0 / f_to_pos) * (position(pos_) - f_M) : unit(pos_.theta_rad + kPi);
   for (const Track& t : tracks_) {
-    if (!usable(t) || t.off_line || t.last_seen_s < seen_since_s) continue;
+    if (t.last_seen_s < seen_since_s || !ahead_of(t, f_M)) continue;
     const Vec2 p = position(t.person.pose);
-    if (norm(p - f_M) < 0.4 || norm(p - position(pos_)) >= f_to_pos || !on_line_side(p)) continue;
-    // Along the way from them to the point of service, not far beside it (seed 10805: the side
-    // bystander, 2.3 m off that way and 2 cm nearer the point of service than them, first seen after
-    // the line was ordered, was "the one ahead"; still, they kept the robot waiting for good).
-    if (std::abs(cross(u, p - f_M)) > kAheadLateralM) continue;
     if (!ahead || norm(p - f_M) < norm(position(ahead->person.pose) - f_M)) ahead = &t;
   }
   return ahead;
@@ -1059,9 +1062,7 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
   // People ahead: the one in front, plus those seen further ahead lately.
   int ahead_count = 1;
   for (const Track& t : tracks_) {
-    if (!usable(t) || t.off_line || now_s - t.last_seen_s > 2.0) continue;
-    const Vec2 p = position(t.person.pose);
-    if (norm(p - f_M) > 0.4 && norm(p - position(pos_)) < norm(f_M - position(pos_)) && on_line_side(p)) ++ahead_count;
+    if (now_s - t.last_seen_s <= 2.0 && ahead_of(t, f_M)) ++ahead_count;
   }
   people_ahead_ = ahead_count;
   return c;
@@ -1269,8 +1270,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         const std::vector<Pose2>& round = pass_left ? left_way : right_way;
         // ... nor one of an earlier way round them (on their circle: blocked again and again from
         // the same place, seed 10432 stacked six and stood for good).
-        const double stale_m = round_radius_m() + 0.05;
-        std::erase_if(waypoints_, [&](const Pose2& q) { return norm(position(q) - blocker_M) < stale_m; });
+        drop_waypoints_round(blocker_M);
         waypoints_.insert(waypoints_.begin(), round.begin(), round.end());
         return d;
       }
@@ -1301,8 +1301,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         // few times for one spot.
         ++rounds_off_line_;
         // No waypoint left near them (one beyond them sent the robot right round them).
-        const double stale_m = round_radius_m() + 0.05;
-        std::erase_if(waypoints_, [&](const Pose2& q) { return norm(position(q) - *off_line_M) < stale_m; });
+        drop_waypoints_round(*off_line_M);
         const Vec2 to = waypoints_.empty() ? position(goal_) : position(waypoints_.front());
         const std::vector<Pose2> round = round_person(position(X_MR), to, *off_line_M, left_is_off_line(X_MR));
         waypoints_.insert(waypoints_.begin(), round.begin(), round.end());

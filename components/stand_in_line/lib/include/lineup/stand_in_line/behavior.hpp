@@ -217,6 +217,7 @@ class Behavior {
   // robot's radius, passing them on the robot's left or right.
   std::vector<Pose2> round_person(const Vec2& from, const Vec2& to, const Vec2& person, bool pass_left) const;
   double round_radius_m() const;  // the circle of those waypoints round the person's centre
+  void drop_waypoints_round(const Vec2& person_M);  // those on or inside that circle
   double clearance_behind_m() const;
   // The nearest person tracked in the way ahead is not among the people being joined.
   bool blocker_off_line(const Pose2& X_MR, Vec2* where_M = nullptr) const;
@@ -235,8 +236,10 @@ class Behavior {
   // Whether p_M stands on the line's side of the point of service (not behind the counter, where
   // the attendant stands).
   bool on_line_side(const Vec2& p_M) const;
-  // The nearest person tracked ahead of the one in front (at f_M; in the line, nearer the point of
-  // service, on its side), seen at or after seen_since_s; nullptr when none.
+  // Whether t stands ahead of the one in front (at f_M): in the line (usable, not off it), nearer
+  // the point of service, on its side, and near the way there.
+  bool ahead_of(const Track& t, const Vec2& f_M) const;
+  // The nearest such track, seen at or after seen_since_s; nullptr when none.
   const Track* nearest_ahead(const Vec2& f_M, double seen_since_s) const;
   Command peek_step(double now_s, const Pose2& X_MR, double head_pan_rad, bool head_moving, Command c);
   // A look in progress: points the head at look_target_; true (and the drive phase again) once
