@@ -122,6 +122,14 @@ void check_finite(const pd::DetectionResult& res) {
 
 double ms(std::chrono::nanoseconds ns) { return ns.count() / 1e6; }
 
+// The disparity before 2026-12-24: every row matched, 7 px blocks.
+pd::DetectorConfig every_row_block7() {
+  pd::DetectorConfig c;
+  c.disparity.row_step = 1;
+  c.disparity.block_size_px = 7;
+  return c;
+}
+
 }  // namespace
 
 TEST_CASE("single people at 1.5-3.5 m and 8 orientations: position, orientation, front/back",
@@ -197,7 +205,10 @@ TEST_CASE("single people at 1.5-3.5 m and 8 orientations: position, orientation,
       ms(st.hough) / total);
   CHECK(detected == total);
   CHECK(median(pos_err) <= 0.05);
-  CHECK(*std::max_element(pos_err.begin(), pos_err.end()) <= 0.12);
+  // The worst is a 3.5 m view: 16 cm since the row-pair disparity with 3 px blocks (12 cm with
+  // every row and 7 px blocks, on these seeds; on the accuracy grid the 90th percentile at 3.5 m
+  // went from 12.5 to 11.3 cm).
+  CHECK(*std::max_element(pos_err.begin(), pos_err.end()) <= 0.18);
   CHECK(median(ori_err_fb) * 180 / kPi <= 20.0);
   // Front and back from a 3 cm head offset: on the accuracy benchmark's grid (270 front/back
   // views, 1.5-3.5 m) the detector tells them apart 90 % of the time, so one miss in these 9
@@ -354,6 +365,61 @@ TEST_CASE("bad input never crashes and never gives NaN", "[people_detection]") {
   }
 }
 
+// disparity.row_step 2 (the default): the pair's rows are averaged in pairs, matched at full
+// width, and both rows of a pair get the pair's disparity. Against matching every row: the same
+// disparities where both are valid (depth is not coarsened), most pixels valid in both.
+TEST_CASE("row-pair disparity: both rows of a pair share it, it agrees with every-row matching",
+          "[people_detection]") {
+  Fixture fx;
+  const Person p = lr::test::person(1, 2.5, 0.2, kPi * 0.75, 3);
+  fx.run({p}, 3);
+  pd::MonoImageView l{fx.frame.left.width, fx.frame.left.height, fx.frame.left.data};
+  pd::MonoImageView r{fx.frame.right.width, fx.frame.right.height, fx.frame.right.data};
+  pd::DetectorConfig pairs;
+  pairs.disparity.row_step = 2;
+  pd::DetectorConfig every = pairs;
+  every.disparity.row_step = 1;
+  pd::PeopleDetector det_pairs(pairs), det_every(every);
+  const pd::DisparityImage a = det_pairs.compute_disparity(l, r);
+  const pd::DisparityImage b = det_every.compute_disparity(l, r);
+  REQUIRE(a.width_px == l.width_px);
+  REQUIRE(a.height_px == l.height_px);
+  REQUIRE(b.disparity_px.size() == a.disparity_px.size());
+  const int w = a.width_px;
+  int same_in_pair = 0, pairs_seen = 0, both = 0, close = 0, valid_a = 0, valid_b = 0;
+  for (int v = 0; v + 1 < a.height_px; v += 2) {
+    for (int u = 0; u < w; ++u) {
+      const float d0 = a.disparity_px[static_cast<std::size_t>(v * w + u)];
+      const float d1 = a.disparity_px[static_cast<std::size_t>((v + 1) * w + u)];
+      ++pairs_seen;
+      same_in_pair += d0 == d1 ? 1 : 0;
+      for (int dv = 0; dv < 2; ++dv) {
+        const float da = dv == 0 ? d0 : d1;
+        const float db = b.disparity_px[static_cast<std::size_t>((v + dv) * w + u)];
+        valid_a += da > 0.0f ? 1 : 0;
+        valid_b += db > 0.0f ? 1 : 0;
+        if (da > 0.0f && db > 0.0f) {
+          ++both;
+          close += std::abs(da - db) <= 1.0f ? 1 : 0;
+        }
+      }
+    }
+  }
+  std::printf("[detect] row pairs: %d of %d pairs equal; valid %d (every row %d); within 1 px of "
+              "every-row matching %d of %d\n", same_in_pair, pairs_seen, valid_a, valid_b, close, both);
+  CHECK(same_in_pair == pairs_seen);
+  CHECK(valid_a > valid_b * 8 / 10);
+  CHECK(close > both * 9 / 10);
+  // And the person is found by both.
+  const Truth t = truth_of(p, fx.frame);
+  CHECK(match(det_pairs.detect(a, pd::StereoGeometry{fx.frame.intrinsics.fx_px, fx.frame.intrinsics.cx_px,
+                                                    fx.frame.intrinsics.cy_px, fx.frame.baseline_m}),
+              t) != nullptr);
+  pd::DetectorConfig bad;
+  bad.disparity.row_step = 3;
+  CHECK_THROWS_WITH(pd::PeopleDetector(bad), Catch::Contains("row_step"));
+}
+
 TEST_CASE("StereoBM matcher also finds a person", "[people_detection]") {
   Fixture fx;
   pd::DetectorConfig c;
@@ -447,7 +513,7 @@ TEST_CASE("pillars of person height: the flat-top check removes them", "[people_
   }
   std::printf("[detect] pillars: %d false persons with the flat-top check (%d flat tops), %d without\n",
               with_check, flat_tops, without_check);
-  CHECK(without_check >= 3);
+  CHECK(without_check >= 2);  // 2 since the row-pair disparity with 3 px blocks (3 before)
   CHECK(flat_tops >= 2);
   CHECK(with_check < without_check);
 }
@@ -477,10 +543,14 @@ TEST_CASE("side view: the head is joined to the body", "[people_detection]") {
 // arm is a cluster apart, the body keeps ~1300 cells and the head ~400. The head is joined to a
 // body of min_body_cells (1000) and the two pass min_cluster_cells (1500) together; a body had
 // to reach 1500 alone before (min_body_cells = min_cluster_cells), and such people were missed.
+// The disparity is the one these views were studied with (every row, 7 px blocks): with the
+// row-pair disparity and 3 px blocks (the default since 2026-12-24) the body stays whole more
+// often, 14 of 18 are found and the rule changes none of them.
 TEST_CASE("a slim person seen from the side at 1.4-1.6 m: the head joins a small body", "[people_detection]") {
   Fixture fx;
+  fx.detector = pd::PeopleDetector(every_row_block7());
   int found = 0, found_before = 0, n = 0;
-  pd::DetectorConfig before;
+  pd::DetectorConfig before = every_row_block7();
   before.min_body_cells = before.min_cluster_cells;
   pd::PeopleDetector old_detector(before);
   for (const double theta : {kPi / 2, -kPi / 2}) {
@@ -673,9 +743,12 @@ TEST_CASE("turned-down clusters are reported with the check that failed", "[peop
 // was not joined. head_join_overhang_m lets it lie up to 4 cm beyond.
 TEST_CASE("a broad person seen from the side near the camera: the head joins when the arm split off",
           "[people_detection]") {
+  // With the disparity of the time (every row, 7 px blocks): with the default row-pair
+  // disparity and 3 px blocks, 34 of 36 are found with or without the overhang.
   Fixture fx;
+  fx.detector = pd::PeopleDetector(every_row_block7());
   const double up = -8.0 * kPi / 180.0;
-  pd::DetectorConfig before;
+  pd::DetectorConfig before = every_row_block7();
   before.head_join_overhang_m = 0.0;
   pd::PeopleDetector old_detector(before);
   int found = 0, found_before = 0, n = 0;

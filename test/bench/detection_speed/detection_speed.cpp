@@ -59,19 +59,20 @@ const char* verdict(bool met) { return met ? "MET" : "NOT MET"; }
 int main(int argc, char** argv) {
   CLI::App app{"Time per frame of the stereo people detector, by stage, on one thread"};
   int frames = 30;
-  std::string matchers = "sgbm,sgbm_cut,sgbm_3way,sgbm_hh4,bm,sgbm_half,sgbm_3way_half,bm_half";
+  std::string matchers = "sgbm,sgbm_rows1_b7,sgbm_3way,sgbm_hh4,bm,sgbm_half,bm_half";
   bool no_pcl = false;
   bool quick = false;
   app.add_option("--frames", frames, "frames timed per configuration")->check(CLI::Range(1, 10000));
   app.add_option("--matchers", matchers,
                  "comma-separated disparity configurations: sgbm, sgbm_3way, sgbm_hh4, bm, each "
-                 "optionally with _half (pair downscaled by 2) and/or _cut (1.0-4.6 m)");
+                 "optionally with _half (pair downscaled by 2), _rows1 (every row), _b7 (block 7) "
+                 "and/or _cut (1.0-4.6 m); params: the disparity settings of --params as they are");
   app.add_flag("--no-pcl", no_pcl, "skip PCL's people module");
   app.add_flag("--quick", quick, "smoke run: 2 frames, sgbm and bm_half");
   std::string params_file;
   app.add_option("--params", params_file,
                  "detector parameters, a YAML map with the people_detector component's keys (each "
-                 "configuration of --matchers replaces its disparity settings)")
+                 "configuration of --matchers but params replaces its disparity settings)")
       ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   pd::DetectorConfig base_config;
@@ -121,7 +122,7 @@ int main(int argc, char** argv) {
   for (const std::string& name : names) {
     const bool first = name == names.front();
     pd::DetectorConfig config = base_config;
-    if (!det::apply_matcher_name(name, config.disparity)) {
+    if (name != "params" && !det::apply_matcher_name(name, config.disparity)) {
       std::fprintf(stderr, "--matchers: unknown configuration '%s'\n", name.c_str());
       return 2;
     }

@@ -354,6 +354,7 @@ void DetectorConfig::validate() const {
   const int bs_min = d.matcher == MatcherKind::kBm ? 5 : 1;
   require(d.block_size_px % 2 == 1 && d.block_size_px >= bs_min && d.block_size_px <= 21,
           "disparity.block_size_px", "odd, 1..21 (5..21 for bm)");
+  require(d.row_step == 1 || d.row_step == 2, "disparity.row_step", "1 or 2");
   require(d.uniqueness_ratio_pct >= 0 && d.uniqueness_ratio_pct <= 100,
           "disparity.uniqueness_ratio_pct", "0..100");
   require(d.speckle_window_px >= 0, "disparity.speckle_window_px", ">= 0");
@@ -556,7 +557,7 @@ DisparityImage PeopleDetector::compute_disparity(const MonoImageView& left,
   const auto& dc = impl_->config.disparity;
   if (reason.empty() &&
       (left.width_px / dc.downscale <= dc.min_disparity_px + dc.num_disparities + dc.block_size_px ||
-       left.height_px / dc.downscale < dc.block_size_px)) {
+       left.height_px / (dc.downscale * (dc.downscale == 1 ? dc.row_step : 1)) < dc.block_size_px)) {
     reason = "images too small for num_disparities and block_size_px";
   }
   if (!reason.empty()) {

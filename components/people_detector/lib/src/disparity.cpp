@@ -31,7 +31,7 @@ struct DisparityMatcher::Impl {
   DisparityConfig config;
   cv::Ptr<cv::StereoMatcher> matcher;
   cv::Mat disp16;
-  cv::Mat small_left, small_right;  // the downscaled pair (downscale 2)
+  cv::Mat small_left, small_right;  // the downscaled pair (downscale 2 or row_step 2)
 };
 
 DisparityMatcher::DisparityMatcher(const DisparityConfig& config) : impl_(std::make_unique<Impl>()) {
@@ -64,9 +64,15 @@ bool DisparityMatcher::compute(const MonoImageView& left, const MonoImageView& r
   const cv::Mat r(right.height_px, right.width_px, CV_8UC1,
                   const_cast<std::uint8_t*>(right.data.data()));
   const int scale = impl_->config.downscale;
+  const int row_step = scale == 1 ? std::max(1, impl_->config.row_step) : 1;
   try {
-    if (scale == 1) {
+    if (scale == 1 && row_step == 1) {
       impl_->matcher->compute(l, r, impl_->disp16);
+    } else if (scale == 1) {
+      const cv::Size squat(left.width_px, left.height_px / row_step);
+      cv::resize(l, impl_->small_left, squat, 0.0, 0.0, cv::INTER_AREA);
+      cv::resize(r, impl_->small_right, squat, 0.0, 0.0, cv::INTER_AREA);
+      impl_->matcher->compute(impl_->small_left, impl_->small_right, impl_->disp16);
     } else {
       const cv::Size small(left.width_px / scale, left.height_px / scale);
       cv::resize(l, impl_->small_left, small, 0.0, 0.0, cv::INTER_AREA);
@@ -78,7 +84,7 @@ bool DisparityMatcher::compute(const MonoImageView& left, const MonoImageView& r
     return false;
   }
   const cv::Mat& d = impl_->disp16;
-  if (d.type() != CV_16SC1 || d.rows != left.height_px / scale ||
+  if (d.type() != CV_16SC1 || d.rows != left.height_px / (scale * row_step) ||
       d.cols != left.width_px / scale) {
     reason = "stereo matcher returned an unexpected disparity image";
     return false;
@@ -91,7 +97,7 @@ bool DisparityMatcher::compute(const MonoImageView& left, const MonoImageView& r
   out.disparity_px.assign(
       static_cast<std::size_t>(left.height_px) * static_cast<std::size_t>(left.width_px), 0.0f);
   for (int v = 0; v < left.height_px; ++v) {
-    const int sv = v / scale;
+    const int sv = v / (scale * row_step);
     if (sv >= d.rows) continue;
     const auto* row = d.ptr<short>(sv);
     float* o = out.disparity_px.data() + static_cast<std::size_t>(v) * left.width_px;

@@ -49,6 +49,7 @@ DetectorConfig detector_config_from(Parameters& p) {
   }
   d.num_disparities = p.get_in_range<int>("num_disparities", d.num_disparities, 16, 512,
                                           "disparity search range, px (multiple of 16)");
+  if (d.matcher == MatcherKind::kBm) d.block_size_px = 9;  // StereoBM's least is 5
   d.block_size_px = p.get_in_range<int>("block_size_px", d.block_size_px, 1, 21,
                                         "matching block, px (odd; bm: 5..21)");
   d.uniqueness_ratio_pct = p.get_in_range<int>("uniqueness_ratio_pct", d.uniqueness_ratio_pct, 0,
@@ -61,6 +62,8 @@ DetectorConfig detector_config_from(Parameters& p) {
                                                100000, "bm: least block texture, else invalid (0 = off)");
   d.bm_prefilter_cap = p.get_in_range<int>("bm_prefilter_cap", d.bm_prefilter_cap, 1, 63,
                                            "bm: prefilter clip level");
+  d.row_step = p.get_in_range<int>("disparity_row_step", d.row_step, 1, 2,
+                                   "match every row (1) or row pairs averaged (2, half the work)");
   d.disp12_max_diff_px = p.get_in_range<int>("disp12_max_diff_px", d.disp12_max_diff_px, -1, 64,
                                              "left-right consistency, px (-1 = off)");
 

@@ -55,7 +55,9 @@ enum class SgbmMode : std::uint8_t { kSgbm, kHh, kSgbm3Way, kHh4 };
 struct DisparityConfig {
   MatcherKind matcher = MatcherKind::kSgbm;
   int num_disparities = 64;        // px, a positive multiple of 16 (64: down to 0.94 m at f b = 60)
-  int block_size_px = 7;           // odd, 3..21 (StereoBM: 5..21)
+  // odd, 1..21 (StereoBM: 5..21). 3, with row_step 2 (3 px x 6 rows): the fronts and backs of
+  // people are told apart better than with 7 px (docs/detection_benchmarks.md, 2026-12-24).
+  int block_size_px = 3;
   int uniqueness_ratio_pct = 10;   // 0..100
   int speckle_window_px = 100;     // 0 = no speckle filter
   int speckle_range_px = 2;        // px
@@ -72,6 +74,11 @@ struct DisparityConfig {
   // disparity back up (nearest, values x 2) to the input size. num_disparities,
   // min_disparity_px and block_size_px are then in half-size pixels.
   int downscale = 1;
+  // 1: match every row; 2: match the pair with each two rows averaged into one (area mean,
+  // full width), then give both rows that disparity. Disparities keep their full horizontal
+  // resolution (depth is unchanged); the matcher's work halves. block_size_px is then in
+  // matched rows (a block covers twice its height in image rows). Applies with downscale 1.
+  int row_step = 2;
 };
 
 struct DetectorConfig {
