@@ -71,6 +71,7 @@ struct Rig {
     if (std::getenv("LINE_DEBUG") && frames % 20 == 0) {
       std::printf("t %6.2f %-11s (%.2f, %.2f, %.2f) pan %.2f v %.2f w %.2f: %s\n", t, to_string(b.state()), robot.x_m,
                   robot.y_m, robot.theta_rad, pan, v, w, b.detail().c_str());
+      if (std::getenv("LINE_PLAN")) std::printf("   plan %s\n", b.plan_summary().c_str());
     }
     if (++frames % 4 == 0) {
       auto seen = detector.detect(people, robot, pan);
@@ -426,6 +427,34 @@ TEST_CASE("behaviour: a bystander on the way from the observation point: goes ro
     CHECK(std::abs(rig.robot.y_m) < 0.2);
     CHECK(nearest > kContactM);
   }
+}
+
+// Seeds 11032, 11232: on the way down the line, round a bystander, the first waypoint of the way
+// round was blocked by something no track stood for; the robot stood there, blocked, for good.
+// Here an unseen pillar (legs for the laser and sonar only) stands on each way round in turn.
+TEST_CASE("behaviour: blocked on the way round a bystander by something unseen: gives up that waypoint",
+          "[behavior][bystander]") {
+  const TruePerson bystander{{-1.3, -1.5, kPi / 2}, 9};
+  int given_up_total = 0;
+  for (const Vec2 pillar : {Vec2{-0.85, -2.05}, Vec2{-1.3, -2.25}}) {
+    INFO("pillar at " << pillar.x_m << ", " << pillar.y_m);
+    Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+    rig.people = straight_line(5, 0.9);
+    rig.people.push_back(bystander);
+    const TruePerson unseen{{pillar.x_m, pillar.y_m, 0.0}, 10};
+    rig.ranges = [unseen](const Rig& r) {
+      std::vector<TruePerson> all = r.people;
+      all.push_back(unseen);
+      return legs_all_round(r.robot, all);
+    };
+    rig.b.start(kPos, 0.0);
+    const WayIn w = run_into_line(rig, bystander.pose);
+    given_up_total += rig.b.waypoints_given_up();
+    CHECK(rig.b.line().members.size() == 5);
+    CHECK(rig.robot.x_m == Approx(-4.45).margin(0.25));
+    CHECK(w.nearest_m > kContactM);
+  }
+  CHECK(given_up_total >= 1);
 }
 
 // Seed 9405: someone the camera does not see (too near), a little off the robot's way, where

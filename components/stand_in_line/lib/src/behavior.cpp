@@ -18,6 +18,8 @@ constexpr double kMovedM = 0.2;         // a track that shifts this far has move
 // nothing).
 constexpr double kBackoffM = 0.6;
 constexpr double kLookDownLineM = 1.2;   // nobody at the point of service: look this far down the line
+constexpr double kGiveUpWaypointS = 4.0;  // blocked this long on a way round, looking for the line
+constexpr double kGivenUpNearM = 0.35;    // a way round passing this near a given-up waypoint: no room
 constexpr double kTrackedBodyRadiusM = 0.36;  // a tracked person, for the way ahead: the widest
                                               // body (shoulders and arms, 0.33 m) and 3 cm of error
 constexpr double kTrackedStopM = 0.06;        // stop when the rim comes this near such a body
@@ -123,6 +125,8 @@ void Behavior::start(const Pose2& point_of_service, double now_s) {
   waypoints_.clear();
   replans_ = 0;
   phantoms_dropped_ = 0;
+  waypoints_given_up_ = 0;
+  given_up_M_.clear();
   people_ahead_ = 0;
   committed_ = false;
   counter_M_.reset();
@@ -506,6 +510,9 @@ void Behavior::evaluate(double now_s, const Pose2& X_MR) {
         set_state(State::kFailed, "no end of the line within " + std::to_string(cfg_.max_search_m) + " m", now_s);
         return;
       }
+      // The ways round of the last plan were for its goal (seed 11232: two left from joining, on
+      // the far side of a bystander, held the robot blocked for good).
+      waypoints_.clear();
       goal_ = {o.x_m, o.y_m, dir};
       goal_final_heading_ = true;
       look_target_ = e;
@@ -1201,6 +1208,20 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     Vec2 blocker_M;
     const bool person_blocks = !cfg_.paper_mode && blocker_off_line(X_MR, &blocker_M);
     const bool bystander_blocks = person_blocks && state_ == State::kJoining;
+    // Beyond the paper: blocked on a way round while looking for the line, by nothing seen that
+    // could be gone round (no person tracked there; the backing off to look was spent on this
+    // waypoint): the waypoint is given up and the robot drives on to what follows it (seeds 11032,
+    // 11232: blocked on the first waypoint round a bystander, it stood there for good).
+    if (!cfg_.paper_mode && detour && !person_blocks && blocked_since_s_ &&
+        now_s - *blocked_since_s_ > kGiveUpWaypointS &&
+        (state_ == State::kSearching || state_ == State::kApproaching)) {
+      blocked_since_s_.reset();
+      given_up_M_.push_back(position(waypoints_.front()));
+      waypoints_.erase(waypoints_.begin());
+      ++waypoints_given_up_;
+      detail_ = "blocked on the way round: giving up that waypoint";
+      return d;
+    }
     // The paper's robot does not look out for people while it moves into place: whatever blocks
     // the way in is an obstacle, and its navigation steps round it once and drives on to the
     // spot (someone who took the spot meanwhile: the "new situation" that confused it).
@@ -1254,6 +1275,10 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         auto room_m = [&](const std::vector<Pose2>& ws) {
           double m = kInf;
           for (const Pose2& w : ws) {
+            // Nor through a place given up, blocked there by something unseen.
+            for (const Vec2& g : given_up_M_) {
+              if (norm(position(w) - g) < kGivenUpNearM) m = 0.0;
+            }
             for (const Track& t : tracks_) {
               const Vec2 p = position(t.person.pose);
               if (t.hits >= 2 && norm(p - blocker_M) > 0.3) m = std::min(m, norm(position(w) - p));
