@@ -122,14 +122,6 @@ void check_finite(const pd::DetectionResult& res) {
 
 double ms(std::chrono::nanoseconds ns) { return ns.count() / 1e6; }
 
-// The disparity before 2026-12-24: every row matched, 7 px blocks.
-pd::DetectorConfig every_row_block7() {
-  pd::DetectorConfig c;
-  c.disparity.row_step = 1;
-  c.disparity.block_size_px = 7;
-  return c;
-}
-
 }  // namespace
 
 TEST_CASE("single people at 1.5-3.5 m and 8 orientations: position, orientation, front/back",
@@ -205,10 +197,7 @@ TEST_CASE("single people at 1.5-3.5 m and 8 orientations: position, orientation,
       ms(st.hough) / total);
   CHECK(detected == total);
   CHECK(median(pos_err) <= 0.05);
-  // The worst is a 3.5 m view: 16 cm since the row-pair disparity with 3 px blocks (12 cm with
-  // every row and 7 px blocks, on these seeds; on the accuracy grid the 90th percentile at 3.5 m
-  // went from 12.5 to 11.3 cm).
-  CHECK(*std::max_element(pos_err.begin(), pos_err.end()) <= 0.18);
+  CHECK(*std::max_element(pos_err.begin(), pos_err.end()) <= 0.12);
   CHECK(median(ori_err_fb) * 180 / kPi <= 20.0);
   // Front and back from a 3 cm head offset: on the accuracy benchmark's grid (270 front/back
   // views, 1.5-3.5 m) the detector tells them apart 90 % of the time, so one miss in these 9
@@ -365,7 +354,7 @@ TEST_CASE("bad input never crashes and never gives NaN", "[people_detection]") {
   }
 }
 
-// disparity.row_step 2 (the default): the pair's rows are averaged in pairs, matched at full
+// disparity.row_step 2 (an option): the pair's rows are averaged in pairs, matched at full
 // width, and both rows of a pair get the pair's disparity. Against matching every row: the same
 // disparities where both are valid (depth is not coarsened), most pixels valid in both.
 TEST_CASE("row-pair disparity: both rows of a pair share it, it agrees with every-row matching",
@@ -513,7 +502,7 @@ TEST_CASE("pillars of person height: the flat-top check removes them", "[people_
   }
   std::printf("[detect] pillars: %d false persons with the flat-top check (%d flat tops), %d without\n",
               with_check, flat_tops, without_check);
-  CHECK(without_check >= 2);  // 2 since the row-pair disparity with 3 px blocks (3 before)
+  CHECK(without_check >= 3);
   CHECK(flat_tops >= 2);
   CHECK(with_check < without_check);
 }
@@ -543,14 +532,10 @@ TEST_CASE("side view: the head is joined to the body", "[people_detection]") {
 // arm is a cluster apart, the body keeps ~1300 cells and the head ~400. The head is joined to a
 // body of min_body_cells (1000) and the two pass min_cluster_cells (1500) together; a body had
 // to reach 1500 alone before (min_body_cells = min_cluster_cells), and such people were missed.
-// The disparity is the one these views were studied with (every row, 7 px blocks): with the
-// row-pair disparity and 3 px blocks (the default since 2026-12-24) the body stays whole more
-// often, 14 of 18 are found and the rule changes none of them.
 TEST_CASE("a slim person seen from the side at 1.4-1.6 m: the head joins a small body", "[people_detection]") {
   Fixture fx;
-  fx.detector = pd::PeopleDetector(every_row_block7());
   int found = 0, found_before = 0, n = 0;
-  pd::DetectorConfig before = every_row_block7();
+  pd::DetectorConfig before;
   before.min_body_cells = before.min_cluster_cells;
   pd::PeopleDetector old_detector(before);
   for (const double theta : {kPi / 2, -kPi / 2}) {
@@ -743,12 +728,9 @@ TEST_CASE("turned-down clusters are reported with the check that failed", "[peop
 // was not joined. head_join_overhang_m lets it lie up to 4 cm beyond.
 TEST_CASE("a broad person seen from the side near the camera: the head joins when the arm split off",
           "[people_detection]") {
-  // With the disparity of the time (every row, 7 px blocks): with the default row-pair
-  // disparity and 3 px blocks, 34 of 36 are found with or without the overhang.
   Fixture fx;
-  fx.detector = pd::PeopleDetector(every_row_block7());
   const double up = -8.0 * kPi / 180.0;
-  pd::DetectorConfig before = every_row_block7();
+  pd::DetectorConfig before;
   before.head_join_overhang_m = 0.0;
   pd::PeopleDetector old_detector(before);
   int found = 0, found_before = 0, n = 0;

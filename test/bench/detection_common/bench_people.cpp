@@ -28,8 +28,8 @@ bool apply_matcher_name(const std::string& name, pd::DisparityConfig& d) {
     return false;
   };
   const bool cut = strip("_cut");
-  const bool b7 = strip("_b7");
-  const bool rows1 = strip("_rows1");
+  const bool b3 = strip("_b3");
+  const bool rows2 = strip("_rows2");
   const bool half = strip("_half");
   d = pd::DisparityConfig{};
   if (base == "sgbm") {
@@ -50,8 +50,8 @@ bool apply_matcher_name(const std::string& name, pd::DisparityConfig& d) {
     if (d.matcher == pd::MatcherKind::kBm) d.block_size_px = 7;
     else d.block_size_px = 5;
   }
-  if (rows1) d.row_step = 1;
-  if (b7) d.block_size_px = 7;
+  if (rows2) d.row_step = 2;
+  if (b3) d.block_size_px = 3;
   if (cut) {
     // The range the detector uses (<= 4.6 m) and no nearer than 1.0 m: at the bench camera's
     // f b = 60 px m, disparities 13..60 full size (48 of them), 6..37 half size (32).

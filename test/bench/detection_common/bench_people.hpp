@@ -163,11 +163,11 @@ inline FrameInput input_of(const lr::StereoFrame& f, double tilt_rad) {
   return in;
 }
 
-// "sgbm", "sgbm_3way", "sgbm_hh4", "bm" (the component's defaults: row pairs averaged, block 3
-// px; bm block 9), each optionally suffixed "_half" (matched on a pair downscaled by 2), "_rows1"
-// (every row matched), "_b7" (block 7 px; "sgbm_rows1_b7" is the default before 2026-12-24) and
-// "_cut" (disparity range cut to min_depth_m..max_range_m), in that order: the disparity
-// configuration named on the benchmarks' command lines. Returns false for an unknown name.
+// "sgbm", "sgbm_3way", "sgbm_hh4", "bm" (bm with block 9), each optionally suffixed "_half"
+// (matched on a pair downscaled by 2), "_rows2" (row pairs averaged, full width), "_b3" (block
+// 3 px; "sgbm_rows2_b3": half the matcher's time, see docs/detection_benchmarks.md) and "_cut"
+// (disparity range cut to min_depth_m..max_range_m), in that order: the disparity configuration
+// named on the benchmarks' command lines. Returns false for an unknown name.
 bool apply_matcher_name(const std::string& name, pd::DisparityConfig& d);
 
 // The detector parameters of a --params FILE (the people_detector component's keys; an empty

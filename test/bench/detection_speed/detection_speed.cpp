@@ -59,13 +59,13 @@ const char* verdict(bool met) { return met ? "MET" : "NOT MET"; }
 int main(int argc, char** argv) {
   CLI::App app{"Time per frame of the stereo people detector, by stage, on one thread"};
   int frames = 30;
-  std::string matchers = "sgbm,sgbm_rows1_b7,sgbm_3way,sgbm_hh4,bm,sgbm_half,bm_half";
+  std::string matchers = "sgbm,sgbm_rows2_b3,sgbm_3way,sgbm_hh4,bm,sgbm_half,bm_half";
   bool no_pcl = false;
   bool quick = false;
   app.add_option("--frames", frames, "frames timed per configuration")->check(CLI::Range(1, 10000));
   app.add_option("--matchers", matchers,
                  "comma-separated disparity configurations: sgbm, sgbm_3way, sgbm_hh4, bm, each "
-                 "optionally with _half (pair downscaled by 2), _rows1 (every row), _b7 (block 7) "
+                 "optionally with _half (pair downscaled by 2), _rows2 (row pairs), _b3 (block 3) "
                  "and/or _cut (1.0-4.6 m); params: the disparity settings of --params as they are");
   app.add_flag("--no-pcl", no_pcl, "skip PCL's people module");
   app.add_flag("--quick", quick, "smoke run: 2 frames, sgbm and bm_half");
