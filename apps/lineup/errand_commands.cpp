@@ -269,9 +269,17 @@ struct OrderArgs {
   o.order_id(id);
   o.action(msg::ERRAND_ACTION_CANCEL);
   client.send(o);
+  auto sent = Steady::now();
   const auto end = Steady::now() + std::chrono::duration_cast<Steady::duration>(
                                        std::chrono::duration<double>(set.timeout_s));
   while (!g_stop && Steady::now() < end) {
+    // The cancel is sent again every second until the errand reports the order finished: a
+    // sample sent just as the writer matched can be lost under load (the ctest saw the errand
+    // never hear it), and a second cancel of a finished order is only logged.
+    if (Steady::now() - sent >= 1s) {
+      client.send(o);
+      sent = Steady::now();
+    }
     auto s = client.next(100ms);
     if (s && s->order_id() == id && finished(*s)) {
       std::printf("%s\n", describe(*s).c_str());

@@ -79,8 +79,12 @@ TEST_CASE(
   CHECK(order.code == 0);
   // errand/status is latched (keep last 1): a phase shorter than the tool's reading may be
   // skipped, so only the first line, the long return and the last line are checked.
+  // The first line is the first status of this order the tool read: GOING_TO_COUNTER, or a
+  // later phase when the fake navigator's answer came first (seen on a fast run).
   const auto first_line = order.out.substr(0, order.out.find('\n'));
-  CHECK(first_line.find("GOING_TO_COUNTER") != std::string::npos);
+  CHECK(first_line.find("order ") == 0);
+  CHECK(first_line.find("IDLE") == std::string::npos);
+  CHECK(first_line.find("FAILED") == std::string::npos);
   CHECK(order.out.find("RETURNING") != std::string::npos);
   const auto last_line = order.out.substr(order.out.rfind("order ", order.out.size() - 2));
   CHECK(last_line.find("DONE") != std::string::npos);

@@ -314,7 +314,7 @@ TEST_CASE("garbage input sizes are refused or survived, never a crash or NaN", "
   for (const Case& c : {
            Case{"0x0", view(0, 0, 0), view(0, 0, 0), true},
            Case{"1x1", view(1, 1, 1), view(1, 1, 1), true},
-           Case{"narrower than the disparity range", view(66, 60, 3960), view(66, 60, 3960), true},
+           Case{"narrower than the disparity range", view(70, 60, 4200), view(70, 60, 4200), true},
            Case{"data shorter than w x h", view(640, 480, vga - 1), view(640, 480, vga), true},
            Case{"data longer than w x h (a padded step)", view(640, 480, vga + 640),
                 view(640, 480, vga + 640), true},

@@ -59,7 +59,8 @@ const char* verdict(bool met) { return met ? "MET" : "NOT MET"; }
 int main(int argc, char** argv) {
   CLI::App app{"Time per frame of the stereo people detector, by stage, on one thread"};
   int frames = 30;
-  std::string matchers = "sgbm,sgbm_rows2_b3,sgbm_3way,sgbm_hh4,bm,sgbm_half,bm_half";
+  std::string matchers =
+      "sgbm,sgbm_rows2_b3,sgbm_cut,sgbm_3way,sgbm_hh4,bm,sgbm_half,sgbm_3way_half,bm_half";
   bool no_pcl = false;
   bool quick = false;
   app.add_option("--frames", frames, "frames timed per configuration")->check(CLI::Range(1, 10000));

@@ -49,7 +49,6 @@ DetectorConfig detector_config_from(Parameters& p) {
   }
   d.num_disparities = p.get_in_range<int>("num_disparities", d.num_disparities, 16, 512,
                                           "disparity search range, px (multiple of 16)");
-  if (d.matcher == MatcherKind::kBm) d.block_size_px = 9;  // StereoBM's least is 5
   d.block_size_px = p.get_in_range<int>("block_size_px", d.block_size_px, 1, 21,
                                         "matching block, px (odd; bm: 5..21)");
   d.uniqueness_ratio_pct = p.get_in_range<int>("uniqueness_ratio_pct", d.uniqueness_ratio_pct, 0,
