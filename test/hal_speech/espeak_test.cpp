@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "lineup/hal/espeak/synthesizer.hpp"
@@ -150,16 +151,17 @@ TEST_CASE("the speech component with backend espeak reports speech/status and wr
       "<test>"));
   host.start();
   REQUIRE(host.status().at(0).state == lineup::ComponentState::kActive);
-  // Every "Hi." said (there may be several) has finished or been cancelled.
+  // The "Hi." said (there may be several, all request 1) is still going: the last status of
+  // request 1 is not FINISHED or CANCELLED. (Counting QUEUED against the ends instead waited
+  // 20 s in vain once in a clean-clone ctest, most likely for a repeat's QUEUED that has no end
+  // of its own.)
   auto host_speaking = [&] {
     std::lock_guard<std::mutex> lock(m);
-    int open = 0;
+    std::optional<std::uint8_t> last;
     for (const auto& s : statuses) {
-      if (s.request_id() != 1) continue;
-      if (s.state() == lineup::msg::SPEECH_STATE_QUEUED) ++open;
-      if (s.state() == lineup::msg::SPEECH_STATE_FINISHED || s.state() == lineup::msg::SPEECH_STATE_CANCELLED) --open;
+      if (s.request_id() == 1) last = s.state();
     }
-    return open > 0;
+    return !last || (*last != lineup::msg::SPEECH_STATE_FINISHED && *last != lineup::msg::SPEECH_STATE_CANCELLED);
   };
   auto first = [&](std::uint32_t id, std::uint8_t state) -> std::optional<std::size_t> {
     std::lock_guard<std::mutex> lock(m);
