@@ -125,7 +125,6 @@ void Behavior::start(const Pose2& point_of_service, double now_s) {
   waypoints_.clear();
   replans_ = 0;
   phantoms_dropped_ = 0;
-  waypoints_given_up_ = 0;
   given_up_M_.clear();
   people_ahead_ = 0;
   committed_ = false;
@@ -1218,7 +1217,6 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
       blocked_since_s_.reset();
       given_up_M_.push_back(position(waypoints_.front()));
       waypoints_.erase(waypoints_.begin());
-      ++waypoints_given_up_;
       detail_ = "blocked on the way round: giving up that waypoint";
       return d;
     }

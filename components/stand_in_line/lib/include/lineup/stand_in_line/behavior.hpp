@@ -176,7 +176,7 @@ class Behavior {
   const PersonalSpace& personal_space() const { return ps_; }
   int replans() const { return replans_; }
   // Ways round given up, blocked on them by nothing that could be gone round (SEARCHING).
-  int waypoints_given_up() const { return waypoints_given_up_; }
+  int waypoints_given_up() const { return static_cast<int>(given_up_M_.size()); }
   // Detections dropped as seen straight behind legs nearer than the camera sees people.
   int phantoms_dropped() const { return phantoms_dropped_; }
   // Where it is driving and why it may not (the goal, waypoints, phase, blocked, committed), for
@@ -275,8 +275,7 @@ class Behavior {
   bool bumped_ = false;
   int people_ahead_ = 0;
   int replans_ = 0;
-  int waypoints_given_up_ = 0;
-  std::vector<Vec2> given_up_M_;  // where they were: no way round passes there again
+  std::vector<Vec2> given_up_M_;  // ways round given up: no later way round passes there
   int phantoms_dropped_ = 0;
   double last_pan_ = 0.0;
   double last_people_s_ = -1e9;  // stamp of the latest people message
