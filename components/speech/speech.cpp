@@ -8,6 +8,7 @@
 // Parameters: backend (default "sim"). The sim backend adds sim_speech_base_s (0.3) and
 // sim_speech_s_per_char (0.07): an utterance lasts base + per_char x length in simulated time,
 // and its text goes to the simulator (the attendant hears it) when said in full.
+#include <atomic>
 #include <memory>
 
 #include <lineup/core/component.hpp>
@@ -65,7 +66,7 @@ class Speech final : public lineup::Component {
   std::unique_ptr<hal::Speech> speech_;
   lineup::Publisher<msg::SpeechStatus> pub_;
   lineup::Subscription sub_;
-  std::uint64_t seq_ = 0;
+  std::atomic<std::uint64_t> seq_{0};  // publish() runs on the request listener (QUEUED) and the worker
 };
 
 }  // namespace drivers

@@ -176,10 +176,17 @@ TEST_CASE("the speech component with backend espeak reports speech/status and wr
     r.text(text);
     req.publish(r);
   };
-  // Until both directions have matched: "Hi." again and again until a status comes back.
+  // Until both directions have matched: "Hi." every 250 ms until a status comes back. (Sent at
+  // every poll of eventually(), every 200 us, it queued hundreds of "Hi." before the first status
+  // came back; their statuses then overflowed the status writer's history of 32 and a clean-clone
+  // ctest lost request 7's QUEUED.)
+  auto next_hi = std::chrono::steady_clock::now();
   REQUIRE(eventually([&] {
     if (first(1, lineup::msg::SPEECH_STATE_QUEUED)) return true;
-    say(1, "Hi.");
+    if (std::chrono::steady_clock::now() >= next_hi) {
+      say(1, "Hi.");
+      next_hi = std::chrono::steady_clock::now() + 250ms;
+    }
     return false;
   }, 20000ms));
   REQUIRE(eventually([&] { return !host_speaking(); }, 20000ms));
