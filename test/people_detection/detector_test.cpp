@@ -197,7 +197,11 @@ TEST_CASE("single people at 1.5-3.5 m and 8 orientations: position, orientation,
       ms(st.hough) / total);
   CHECK(detected == total);
   CHECK(median(pos_err) <= 0.05);
-  CHECK(*std::max_element(pos_err.begin(), pos_err.end()) <= 0.12);
+  // The worst of these 24 is a chest fit pulled sideways at 3.5 m: 10.9 cm with every-row
+  // disparity and 7 px blocks, 16.2 cm with row pairs and 3 px blocks (the default since
+  // 2026-12-24). On the accuracy bench's reduced grid (360 frames, 1.5-3.5 m) row pairs have the
+  // fewer errors above 12 cm (12 against 20) and the smaller largest error (18.3 against 22.3 cm).
+  CHECK(*std::max_element(pos_err.begin(), pos_err.end()) <= 0.18);
   CHECK(median(ori_err_fb) * 180 / kPi <= 20.0);
   // Front and back from a 3 cm head offset: on the accuracy benchmark's grid (270 front/back
   // views, 1.5-3.5 m) the detector tells them apart 90 % of the time, so one miss in these 9
@@ -476,7 +480,8 @@ TEST_CASE("furniture of person height: the body-shape checks remove false person
 // pass the neck checks: the matcher rounds their top corners, so the top rows look like a head
 // and the rows below like a neck. But that "head" is as wide as the pillar, and the "neck" nearly
 // as wide: the flat-top check (measured: 3 false persons in these 32 frames without it, 1 with
-// it; in the accuracy bench's 600 furnished rooms, 35 without and 24 with).
+// it; in the accuracy bench's 600 furnished rooms, 35 without and 24 with. With row-pair
+// disparity and 3 px blocks, the default since 2026-12-24: 2 without, 0 with).
 TEST_CASE("pillars of person height: the flat-top check removes them", "[people_detection]") {
   Fixture fx;
   pd::DetectorConfig no_flat_top;
@@ -502,7 +507,7 @@ TEST_CASE("pillars of person height: the flat-top check removes them", "[people_
   }
   std::printf("[detect] pillars: %d false persons with the flat-top check (%d flat tops), %d without\n",
               with_check, flat_tops, without_check);
-  CHECK(without_check >= 3);
+  CHECK(without_check >= 2);
   CHECK(flat_tops >= 2);
   CHECK(with_check < without_check);
 }
@@ -532,33 +537,45 @@ TEST_CASE("side view: the head is joined to the body", "[people_detection]") {
 // arm is a cluster apart, the body keeps ~1300 cells and the head ~400. The head is joined to a
 // body of min_body_cells (1000) and the two pass min_cluster_cells (1500) together; a body had
 // to reach 1500 alone before (min_body_cells = min_cluster_cells), and such people were missed.
+// That was measured with every-row disparity and 7 px blocks, where the rule is checked here.
+// With the defaults since 2026-12-24 (row pairs, 3 px blocks) 14 of these 18 are found, one
+// fewer than with every row: the misses are whole people of 1430-1550 cells, at the edge of
+// min_cluster_cells (lowering it to 1300 raised the bench's false persons from 4.00 to 4.50 per
+// 100 empty frames and found no more people there).
 TEST_CASE("a slim person seen from the side at 1.4-1.6 m: the head joins a small body", "[people_detection]") {
   Fixture fx;
-  int found = 0, found_before = 0, n = 0;
-  pd::DetectorConfig before;
+  pd::DetectorConfig every_row;
+  every_row.disparity.row_step = 1;
+  every_row.disparity.block_size_px = 7;
+  every_row.head_join_contact_cells = 0;  // the later way of joining (tested on its own below) off
+  pd::DetectorConfig before = every_row;
   before.min_body_cells = before.min_cluster_cells;
-  pd::PeopleDetector old_detector(before);
+  pd::PeopleDetector rule_detector(every_row), old_detector(before);
+  int found = 0, found_rule = 0, found_before = 0, n = 0;
   for (const double theta : {kPi / 2, -kPi / 2}) {
     for (const double y : {-0.35, 0.0, 0.35}) {
       for (const double x : {1.4, 1.5, 1.6}) {
-      Person p = lr::test::person(1, x, y, theta, 71);
-      p.body.height_m = 1.55;
-      p.body.shoulder_width_m = 0.39;
-      p.body.chest_depth_m = 0.21;
-      p.body.head_radius_m = 0.088;
-      const auto res = fx.run({p}, 71 + n);
-      check_finite(res);
-      const Truth t = truth_of(p, fx.frame);
-      found += match(res, t) != nullptr ? 1 : 0;
-      found_before += match(fx.detect_frame(old_detector), t) != nullptr ? 1 : 0;
-      ++n;
+        Person p = lr::test::person(1, x, y, theta, 71);
+        p.body.height_m = 1.55;
+        p.body.shoulder_width_m = 0.39;
+        p.body.chest_depth_m = 0.21;
+        p.body.head_radius_m = 0.088;
+        const auto res = fx.run({p}, 71 + n);
+        check_finite(res);
+        const Truth t = truth_of(p, fx.frame);
+        found += match(res, t) != nullptr ? 1 : 0;
+        found_rule += match(fx.detect_frame(rule_detector), t) != nullptr ? 1 : 0;
+        found_before += match(fx.detect_frame(old_detector), t) != nullptr ? 1 : 0;
+        ++n;
       }
     }
   }
-  std::printf("[detect] slim side views at 1.4-1.6 m: %d of %d found (%d with bodies of 1500 cells)\n", found, n,
-              found_before);
-  CHECK(found * 6 >= n * 5);          // measured 15 of 18
-  CHECK(found >= found_before + 2);  // measured 12 of 18 before
+  std::printf("[detect] slim side views at 1.4-1.6 m: %d of %d found; every row, 7 px blocks: %d (%d with bodies of "
+              "1500 cells)\n",
+              found, n, found_rule, found_before);
+  CHECK(found_rule * 6 >= n * 5);           // measured 15 of 18
+  CHECK(found_rule >= found_before + 2);    // measured 12 of 18 before
+  CHECK(found * 18 >= n * 14);              // the defaults: measured 14 of 18
 }
 
 // A tall person near the camera: the head is just in view. The cut-off guard measures the top
@@ -732,6 +749,7 @@ TEST_CASE("a broad person seen from the side near the camera: the head joins whe
   const double up = -8.0 * kPi / 180.0;
   pd::DetectorConfig before;
   before.head_join_overhang_m = 0.0;
+  before.head_join_contact_cells = 0;  // the later way of joining (tested on its own below) off
   pd::PeopleDetector old_detector(before);
   int found = 0, found_before = 0, n = 0;
   for (const double theta : {kPi / 2, -kPi / 2, kPi / 2 + 0.4, -kPi / 2 - 0.4}) {
@@ -765,4 +783,51 @@ TEST_CASE("a broad person seen from the side near the camera: the head joins whe
               found_before);
   CHECK(found >= n - 1);             // measured 36 of 36
   CHECK(found >= found_before + 1);  // measured 35 of 36 without
+}
+
+// Trial seed 11637 (short line), with row-pair disparity and 3 px blocks: the person at the
+// point of service, 1.2-1.4 m away and seen from the side, was turned down (neck_wide_for_chest,
+// the top at the shoulder) or lost (no cluster). The arm, 10-15 cm nearer the camera, was the
+// body; the rest of the torso went with the head and reached down behind the arm, so the head
+// cluster's lowest rows were far below the body's top, or beyond its top extent. A small
+// cluster that touches a body along head_join_contact_cells joins it.
+TEST_CASE("a person seen from the side at 1.2-1.4 m, row-pair disparity: the torso and head join the arm",
+          "[people_detection]") {
+  Fixture fx;
+  const double up = -8.0 * kPi / 180.0;
+  pd::DetectorConfig pairs;
+  pairs.disparity.row_step = 2;
+  pairs.disparity.block_size_px = 3;
+  pd::DetectorConfig before = pairs;
+  before.head_join_contact_cells = 0;
+  fx.detector = pd::PeopleDetector(pairs);
+  pd::PeopleDetector old_detector(before);
+  int found = 0, found_before = 0, n = 0;
+  for (const double theta : {kPi / 2, -kPi / 2, kPi / 2 + 0.3, -kPi / 2 - 0.3}) {
+    for (const double y : {-0.25, 0.0, 0.25}) {
+      for (const double x : {1.2, 1.3, 1.4}) {
+        for (int shape = 0; shape < 2; ++shape) {
+          Person p = lr::test::person(1, x, y, theta, 300 + n);
+          if (shape == 1) {  // tall and broad
+            p.body.height_m = 1.85;
+            p.body.shoulder_width_m = 0.48;
+            p.body.chest_depth_m = 0.28;
+          }
+          const auto res = fx.run({p}, 300 + n, up);
+          check_finite(res);
+          const Truth t = truth_of(p, fx.frame, up);
+          if (const pd::Detection* d = match(res, t); d != nullptr) {
+            ++found;
+            CHECK(d->height_m == Approx(p.body.height_m).margin(0.08));
+          }
+          found_before += match(fx.detect_frame(old_detector, up), t) != nullptr ? 1 : 0;
+          ++n;
+        }
+      }
+    }
+  }
+  std::printf("[detect] side views at 1.2-1.4 m, tilted up, row pairs: %d of %d found (%d without the contact join)\n",
+              found, n, found_before);
+  CHECK(found >= n - 2);
+  CHECK(found >= found_before + 2);
 }

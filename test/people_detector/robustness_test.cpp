@@ -310,11 +310,15 @@ TEST_CASE("garbage input sizes are refused or survived, never a crash or NaN", "
     pd::MonoImageView left, right;
     bool must_refuse;
   };
+  // Just too narrow and just wide enough for the default matcher's disparity range and block.
+  const pd::DisparityConfig& dc = det.config().disparity;
+  const int edge = dc.min_disparity_px + dc.num_disparities + dc.block_size_px;
+  const auto narrow = static_cast<std::size_t>(edge) * 60, wide = static_cast<std::size_t>(edge + 1) * 7;
   const std::size_t vga = 640 * 480;
   for (const Case& c : {
            Case{"0x0", view(0, 0, 0), view(0, 0, 0), true},
            Case{"1x1", view(1, 1, 1), view(1, 1, 1), true},
-           Case{"narrower than the disparity range", view(70, 60, 4200), view(70, 60, 4200), true},
+           Case{"narrower than the disparity range", view(edge, 60, narrow), view(edge, 60, narrow), true},
            Case{"data shorter than w x h", view(640, 480, vga - 1), view(640, 480, vga), true},
            Case{"data longer than w x h (a padded step)", view(640, 480, vga + 640),
                 view(640, 480, vga + 640), true},
@@ -323,7 +327,7 @@ TEST_CASE("garbage input sizes are refused or survived, never a crash or NaN", "
            Case{"huge claimed size", view(20000, 1, 20000), view(20000, 1, 20000), true},
            Case{"odd 641x479", view(641, 479, 641 * 479), view(641, 479, 641 * 479), false},
            Case{"odd 333x211", view(333, 211, 333 * 211), view(333, 211, 333 * 211), false},
-           Case{"just wide enough 72x7", view(72, 7, 504), view(72, 7, 504), false},
+           Case{"just wide enough, 7 rows", view(edge + 1, 7, wide), view(edge + 1, 7, wide), false},
            Case{"tall and thin 100x480", view(100, 480, 48000), view(100, 480, 48000), false},
        }) {
     INFO(c.what);

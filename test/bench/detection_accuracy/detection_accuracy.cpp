@@ -2,7 +2,7 @@
 // paper's Figures 13-15, and beside PCL's people module on the same point clouds.
 //
 //   lineup_bench_detection_accuracy [--out DIR] [--distances 1,1.5,...] [--offsets -0.7,0,0.7]
-//       [--orientations 8] [--shapes 5] [--trials 5] [--empty-frames 200] [--matcher sgbm]
+//       [--orientations 8] [--shapes 5] [--trials 5] [--empty-frames 200] [--matcher default]
 //       [--no-pcl] [--quick]
 //
 // Grid: every shape x trial at every distance (chest centre, metres ahead), lateral offset (a
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
   std::string distances_s = "1,1.5,2,2.5,3,3.5,4";
   std::string offsets_s = "-0.7,0,0.7";
   int orientations = 8, shapes = 5, trials = 5, empty_frames = 200;
-  std::string matcher = "sgbm";
+  std::string matcher = "default";
   bool no_pcl = false, quick = false;
   app.add_option("--out", out_dir, "directory for trials.csv, empty.csv and the PNG plots");
   app.add_option("--distances", distances_s, "distances of the chest centre, m, comma-separated");

@@ -32,6 +32,11 @@ bool apply_matcher_name(const std::string& name, pd::DisparityConfig& d) {
   const bool rows2 = strip("_rows2");
   const bool half = strip("_half");
   d = pd::DisparityConfig{};
+  if (base == "default") return !(cut || b3 || rows2 || half);  // the detector's defaults, alone
+  // The named matchers match every row with 7 px blocks unless told otherwise (the defaults
+  // before 2026-12-24), so that their names keep their meaning in the docs.
+  d.row_step = 1;
+  d.block_size_px = 7;
   if (base == "sgbm") {
     d.sgbm_mode = pd::SgbmMode::kSgbm;
   } else if (base == "sgbm_3way") {

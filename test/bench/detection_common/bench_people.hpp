@@ -163,7 +163,8 @@ inline FrameInput input_of(const lr::StereoFrame& f, double tilt_rad) {
   return in;
 }
 
-// "sgbm", "sgbm_3way", "sgbm_hh4", "bm" (bm with block 9), each optionally suffixed "_half"
+// "default" (the detector's own disparity settings: row pairs, 3 px blocks), or "sgbm",
+// "sgbm_3way", "sgbm_hh4", "bm" (every row, 7 px blocks; bm 9), each optionally suffixed "_half"
 // (matched on a pair downscaled by 2), "_rows2" (row pairs averaged, full width), "_b3" (block
 // 3 px; "sgbm_rows2_b3": half the matcher's time, see docs/detection_benchmarks.md) and "_cut"
 // (disparity range cut to min_depth_m..max_range_m), in that order: the disparity configuration

@@ -2,7 +2,7 @@
 // thread (OpenCV's own threads off), for several disparity configurations, beside PCL's people
 // module on the same disparity and the paper's 800 ms a frame.
 //
-//   lineup_bench_detection_speed [--frames N] [--matchers sgbm,bm_half,...] [--no-pcl] [--quick]
+//   lineup_bench_detection_speed [--frames N] [--matchers default,sgbm,bm_half,...] [--no-pcl] [--quick]
 //
 // Per stage: median and p90 of the wall time over N frames (the library's StageTimings), and
 // the median thread CPU time of the disparity and of stages 2-7, which other processes on a
@@ -60,16 +60,17 @@ int main(int argc, char** argv) {
   CLI::App app{"Time per frame of the stereo people detector, by stage, on one thread"};
   int frames = 30;
   std::string matchers =
-      "sgbm,sgbm_rows2_b3,sgbm_cut,sgbm_3way,sgbm_hh4,bm,sgbm_half,sgbm_3way_half,bm_half";
+      "default,sgbm,sgbm_cut,sgbm_3way,sgbm_hh4,bm,sgbm_half,sgbm_3way_half,bm_half";
   bool no_pcl = false;
   bool quick = false;
   app.add_option("--frames", frames, "frames timed per configuration")->check(CLI::Range(1, 10000));
   app.add_option("--matchers", matchers,
-                 "comma-separated disparity configurations: sgbm, sgbm_3way, sgbm_hh4, bm, each "
+                 "comma-separated disparity configurations: default (the detector's: row pairs, 3 px "
+                 "blocks), or sgbm, sgbm_3way, sgbm_hh4, bm (every row, 7 px blocks), each "
                  "optionally with _half (pair downscaled by 2), _rows2 (row pairs), _b3 (block 3) "
                  "and/or _cut (1.0-4.6 m); params: the disparity settings of --params as they are");
   app.add_flag("--no-pcl", no_pcl, "skip PCL's people module");
-  app.add_flag("--quick", quick, "smoke run: 2 frames, sgbm and bm_half");
+  app.add_flag("--quick", quick, "smoke run: 2 frames, default and bm_half");
   std::string params_file;
   app.add_option("--params", params_file,
                  "detector parameters, a YAML map with the people_detector component's keys (each "
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
   if (!det::load_params(params_file, base_config)) return 2;
   if (quick) {
     frames = 2;
-    matchers = "sgbm,bm_half";
+    matchers = "default,bm_half";
   }
   cv::setNumThreads(1);  // one core: no OpenCV worker threads in the matcher
 

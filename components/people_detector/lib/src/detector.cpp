@@ -397,6 +397,7 @@ void DetectorConfig::validate() const {
           "head_join_depth_m", "0..1 m");
   require(std::isfinite(head_join_overhang_m) && head_join_overhang_m >= 0.0 && head_join_overhang_m <= 0.2,
           "head_join_overhang_m", "0..0.2 m");
+  require(head_join_contact_cells >= 0, "head_join_contact_cells", ">= 0 (0: off)");
   require(std::isfinite(min_person_top_m) && std::isfinite(max_person_top_m) &&
               max_person_top_m > min_person_top_m,
           "max_person_top_m", "> min_person_top_m");
@@ -939,7 +940,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       int end_lo_ix = std::numeric_limits<int>::max(), end_hi_ix = -1;
       double end_depth = 0.0;
       int end_count = 0;
-      bool big = false;
+      bool big = false;   // a body: at least min_body_cells (scaled)
+      bool kept = false;  // kept alone: at least min_cluster_cells (scaled)
     };
     std::vector<Blob> blobs;
     for_filled([&](int i, int, int) {
@@ -949,14 +951,18 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
         Blob b;
         b.root = i;
         b.big = size[iu] >= view_scale[iu] * c.min_body_cells;
+        b.kept = size[iu] >= view_scale[iu] * c.min_cluster_cells;
         blobs.push_back(b);
       } else if (parent[iu] == i) {
         root_cluster[iu] = -1;
       }
     });
-    bool any_small = false, any_big = false;
-    for (const Blob& b : blobs) (b.big ? any_big : any_small) = true;
-    if (any_small && any_big) {
+    bool any_small = false, any_big = false, any_dropped = false;
+    for (const Blob& b : blobs) {
+      (b.big ? any_big : any_small) = true;
+      any_dropped = any_dropped || !b.kept;
+    }
+    if ((any_small && any_big) || (c.head_join_contact_cells > 0 && any_dropped && blobs.size() >= 2)) {
       auto blob_of = [&](int i) {
         return root_cluster[static_cast<std::size_t>(find_root(parent, i))];
       };
@@ -983,13 +989,77 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       });
       const int gap_rows = static_cast<int>(std::lround(c.head_join_gap_m / cell));
       const int overhang = static_cast<int>(std::lround(c.head_join_overhang_m / cell));
+      // Second way, when the first finds no body: a small blob resting on a body anywhere along
+      // its underside. Seen from the side with the arm split off as the body, the rest of the
+      // torso goes with the head and reaches down beside the arm, so the head blob's lowest rows
+      // are not where it meets the body; and a spur on the body's top can narrow its top rows
+      // away from the head. Cells of the small blob with a body's cell at most head_join_gap_m
+      // below them (or up to kContactCells above, beside them) and kContactCells to a side
+      // touch that body; at least head_join_contact_cells of them, the small blob's top above
+      // the body's and a mean depth step across the contact of at most head_join_depth_m join
+      // it to the body it touches most.
+      constexpr int kContactCells = 2;
+      std::vector<int> contact_b(blobs.size(), -1);
+      if (c.head_join_contact_cells > 0) {
+        for_filled([&](int i, int, int) { label[static_cast<std::size_t>(i)] = blob_of(i); });
+        struct Contact {
+          int b;          // the body
+          int n;          // cells of the small blob touching it
+          double dz_sum;  // the sum over those cells of the smallest depth step to the body
+        };
+        std::vector<std::vector<Contact>> contacts(blobs.size());
+        std::vector<Contact> near_bodies;  // of one cell
+        for_filled([&](int i, int ix, int ih) {
+          const int hb = label[static_cast<std::size_t>(i)];
+          if (hb < 0 || blobs[static_cast<std::size_t>(hb)].kept) return;
+          const float zi = map[static_cast<std::size_t>(i)];
+          near_bodies.clear();
+          for (int dh = -kContactCells; dh <= gap_rows; ++dh) {
+            if (ih - dh < 0 || ih - dh >= nh) continue;
+            for (int dx = -kContactCells; dx <= kContactCells; ++dx) {
+              if (ix + dx < 0 || ix + dx >= nx) continue;
+              const auto j = static_cast<std::size_t>(idx(ix + dx, ih - dh));
+              if (!(map[j] > 0.0f)) continue;
+              const int bj = label[j];
+              if (bj < 0 || bj == hb) continue;
+              const double dz = std::abs(static_cast<double>(map[j]) - static_cast<double>(zi));
+              auto it = std::find_if(near_bodies.begin(), near_bodies.end(),
+                                     [&](const Contact& k) { return k.b == bj; });
+              if (it == near_bodies.end()) {
+                near_bodies.push_back({bj, 1, dz});
+              } else {
+                it->dz_sum = std::min(it->dz_sum, dz);
+              }
+            }
+          }
+          auto& list = contacts[static_cast<std::size_t>(hb)];
+          for (const Contact& nb : near_bodies) {
+            auto it = std::find_if(list.begin(), list.end(), [&](const Contact& k) { return k.b == nb.b; });
+            if (it == list.end()) {
+              list.push_back(nb);
+            } else {
+              ++it->n;
+              it->dz_sum += nb.dz_sum;
+            }
+          }
+        });
+        for (std::size_t hb = 0; hb < blobs.size(); ++hb) {
+          int most = 0;
+          for (const Contact& k : contacts[hb]) {
+            const Blob& b = blobs[static_cast<std::size_t>(k.b)];
+            if (blobs[hb].hi_ih <= b.hi_ih || k.n < c.head_join_contact_cells || k.n <= most) continue;
+            if (k.dz_sum / k.n > c.head_join_depth_m) continue;
+            most = k.n;
+            contact_b[hb] = k.b;
+          }
+        }
+      }
       for (Blob& h : blobs) {
-        if (h.big) continue;
         const double h_depth = h.end_depth / std::max(1, h.end_count);
         const int h_mid = (h.end_lo_ix + h.end_hi_ix) / 2;
         int best_b = -1;
         double best_dz = c.head_join_depth_m;
-        for (std::size_t bi = 0; bi < blobs.size(); ++bi) {
+        for (std::size_t bi = 0; bi < blobs.size() && !h.big; ++bi) {
           const Blob& b = blobs[bi];
           if (!b.big || h.hi_ih <= b.hi_ih || std::abs(h.lo_ih - b.hi_ih) > gap_rows) continue;
           if (h_mid < b.end_lo_ix - overhang || h_mid > b.end_hi_ix + overhang) continue;
@@ -999,6 +1069,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
             best_b = static_cast<int>(bi);
           }
         }
+        if (best_b < 0) best_b = contact_b[static_cast<std::size_t>(&h - blobs.data())];
         if (best_b < 0) continue;
         const int rb = find_root(parent, blobs[static_cast<std::size_t>(best_b)].root);
         const int rh = find_root(parent, h.root);
