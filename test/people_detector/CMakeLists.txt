@@ -7,7 +7,8 @@ file(MAKE_DIRECTORY ${LINEUP_PD_WORK_DIR})
 add_executable(lineup_people_detector_tests robot_frame_test.cpp frame_input_test.cpp
                                             robustness_test.cpp)
 target_link_libraries(lineup_people_detector_tests PRIVATE lineup_catch_main
-                      lineup::people_robot_frame lineup_people_frame_input lineup::sim_render)
+                      lineup::people_robot_frame lineup_people_frame_input lineup::sim_render
+                      lineup::people_detector_params)
 target_include_directories(lineup_people_detector_tests PRIVATE ${PROJECT_SOURCE_DIR}/test/sim_render)
 lineup_set_warnings(lineup_people_detector_tests)
 add_test(NAME lineup_people_detector_tests COMMAND lineup_people_detector_tests)

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "lineup/people_detection/detector.hpp"
+#include "lineup/people_detection/detector_params.hpp"
+#include <lineup/core/parameters.hpp>
 #include "lineup/people_detection/head_mount.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
 #include "scenes.hpp"
@@ -350,4 +352,27 @@ TEST_CASE("garbage input sizes are refused or survived, never a crash or NaN", "
     require_finite(res);
     CHECK(res.people.empty());
   }
+}
+
+TEST_CASE("the component's parameters: row pairs and 3 px blocks by default, StereoBM its own", "[robustness]") {
+  auto load = [](const std::string& yaml) {
+    lineup::Parameters p("people_detector", yaml);
+    return pd::detector_config_from(p);
+  };
+  const pd::DetectorConfig sgbm = load("{}");
+  CHECK(sgbm.disparity.matcher == pd::MatcherKind::kSgbm);
+  CHECK(sgbm.disparity.row_step == 2);
+  CHECK(sgbm.disparity.block_size_px == 3);
+  CHECK(sgbm.head_join_contact_cells == 10);
+  // StereoBM's blocks are 5 px at least: with no block given it matches every row with 7 px.
+  const pd::DetectorConfig bm = load("{matcher: bm}");
+  CHECK(bm.disparity.block_size_px == 7);
+  CHECK(bm.disparity.row_step == 1);
+  CHECK_NOTHROW(pd::PeopleDetector(bm));
+  const pd::DetectorConfig bm9 = load("{matcher: bm, block_size_px: 9, disparity_row_step: 2}");
+  CHECK(bm9.disparity.block_size_px == 9);
+  CHECK(bm9.disparity.row_step == 2);
+  const pd::DetectorConfig every = load("{disparity_row_step: 1, block_size_px: 7}");
+  CHECK(every.disparity.row_step == 1);
+  CHECK(every.disparity.block_size_px == 7);
 }

@@ -31,6 +31,10 @@ DetectorConfig detector_config_from(Parameters& p) {
     d.matcher = MatcherKind::kSgbm;
   } else if (matcher == "bm") {
     d.matcher = MatcherKind::kBm;
+    // StereoBM's own defaults: its blocks are 5 px at least, and row pairs were never measured
+    // with it.
+    d.block_size_px = 7;
+    d.row_step = 1;
   } else {
     p.fail("matcher", "must be sgbm or bm (got '" + matcher + "')");
   }

@@ -55,9 +55,10 @@ enum class SgbmMode : std::uint8_t { kSgbm, kHh, kSgbm3Way, kHh4 };
 struct DisparityConfig {
   MatcherKind matcher = MatcherKind::kSgbm;
   int num_disparities = 64;        // px, a positive multiple of 16 (64: down to 0.94 m at f b = 60)
-  // odd, 1..21 (StereoBM: 5..21). 3 with row_step 2 tells fronts from backs better at half the
-  // matcher's time, but loses near side views (docs/detection_benchmarks.md, 2026-12-24).
-  int block_size_px = 7;
+  // odd, 1..21 (StereoBM: 5..21, set it: 3 is too small for it). 3 with row_step 2 tells fronts
+  // from backs better than 7 with every row, at half the matcher's time; the near side views it
+  // split are joined by head_join_contact_cells (docs/detection_benchmarks.md, 2026-12-24).
+  int block_size_px = 3;
   int uniqueness_ratio_pct = 10;   // 0..100
   int speckle_window_px = 100;     // 0 = no speckle filter
   int speckle_range_px = 2;        // px
@@ -78,7 +79,7 @@ struct DisparityConfig {
   // full width), then give both rows that disparity. Disparities keep their full horizontal
   // resolution (depth is unchanged); the matcher's work halves. block_size_px is then in
   // matched rows (a block covers twice its height in image rows). Applies with downscale 1.
-  int row_step = 1;
+  int row_step = 2;
 };
 
 struct DetectorConfig {
