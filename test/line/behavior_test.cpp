@@ -780,6 +780,36 @@ TEST_CASE("behaviour in line: asked, the answer counts when the line ahead is lo
   REQUIRE(rig.run_until([&] { return rig.b.state() != State::kInLine; }, 30.0));
   CHECK(rig.said.size() == 1);
   CHECK(rig.b.detail() == "the person in front is not in line: joining behind the next");
+  // Behind the nearest known ahead of them, where they were last seen (not seen lately, they
+  // still count; the head of the line instead would cut in before them).
+  REQUIRE(rig.b.line().join_pose);
+  const Vec2 g{0.0, 0.7}, f = position(rig.people[2].pose);
+  const Vec2 expect = g + 0.85 * unit(heading(g, f));
+  CHECK(norm(position(*rig.b.line().join_pose) - expect) < 0.25);
+}
+
+// Beyond the paper (721a0d3): whoever stands beyond the point of service (the counter's side,
+// more than 0.3 m) is never ahead of anyone in line. The attendant, there and moving as they
+// serve, would otherwise look like the line ahead moving on while the one in front (rightly)
+// waits still behind the one being served: the robot would ask them, then join behind the
+// attendant.
+TEST_CASE("behaviour in line: the attendant moving behind the counter is not the line moving on",
+          "[behavior][bystander]") {
+  // Third in a straight line, nobody in line moves (the head is being served); those ahead of
+  // the one in front are hidden behind them. The attendant, 0.5-0.8 m beyond the point of
+  // service and 0.9-1.1 m to the side, is in the camera's view past the one in front, nearer the
+  // point of service than they are, and steps about every 2.5 s.
+  Rig rig = in_line_behind(3, false);
+  const double x0 = rig.robot.x_m;
+  CHECK(x0 == Approx(-2.45).margin(0.1));
+  rig.people.push_back({{0.5, 0.9, kPi}, 9});
+  for (int k = 0; k < 8; ++k) {
+    rig.people.back().pose = k % 2 == 0 ? Pose2{0.8, 1.1, kPi} : Pose2{0.5, 0.9, kPi};
+    rig.run_until([] { return false; }, 2.5);
+  }
+  CHECK(rig.said.empty());
+  CHECK(rig.b.state() == State::kInLine);
+  CHECK(rig.robot.x_m == Approx(x0).margin(0.05));
 }
 
 TEST_CASE("behaviour in line: the one in front moving up with the line is not asked", "[behavior][bystander]") {

@@ -1039,7 +1039,11 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
           if (norm(position(t.person.pose) - f_M) < 0.6) t.bystander = true;
         }
         // Behind the one ahead of them, or at the head when nobody is. Asked, the one ahead may
-        // no longer be seen (out of the camera's view): the nearest known ahead, then.
+        // no longer be seen (out of the camera's view): the nearest known ahead, then, of those
+        // seen since the one in front stood still (the line that moved on), else of any. A
+        // track from before is where someone stood then: one who moved up leaves it behind,
+        // hidden by the one in front, and joining behind it is joining behind the bystander.
+        if (!ahead) ahead = nearest_ahead(f_M, *front_still_since_s_);
         if (!ahead) ahead = nearest_ahead(f_M, -kInf);
         JoinPlan j;
         if (ahead) {
