@@ -692,8 +692,9 @@ TEST_CASE("turned-down clusters are reported with the check that failed", "[peop
   const Case cases[] = {
       {"top", [](pd::DetectorConfig& c) { c.min_person_top_m = 1.9; }, pd::Rejection::kTopOutOfRange},
       {"head", [](pd::DetectorConfig& c) { c.max_head_width_m = 0.05; }, pd::Rejection::kHeadTooWide},
-      {"chest width", [](pd::DetectorConfig& c) { c.max_slice_width_m = 0.05; },
+      {"chest width", [](pd::DetectorConfig& c) { c.max_slice_width_m = 0.05; c.min_slice_width_m = 0.0; },
        pd::Rejection::kChestTooWide},
+      {"chest narrow", [](pd::DetectorConfig& c) { c.min_slice_width_m = 0.8; }, pd::Rejection::kChestTooNarrow},
       {"chest score", [](pd::DetectorConfig& c) { c.min_chest_score = 1.5; }, pd::Rejection::kChestScore},
       {"flat top", [](pd::DetectorConfig& c) { c.flat_top_head_width_m = 0.05; c.flat_top_neck_to_head = 0.1; },
        pd::Rejection::kFlatTop},

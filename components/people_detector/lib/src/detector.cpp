@@ -340,6 +340,7 @@ const char* to_string(Rejection r) {
     case Rejection::kFlatTop: return "flat_top";
     case Rejection::kChestScore: return "chest_score";
     case Rejection::kCutOff: return "cut_off";
+    case Rejection::kChestTooNarrow: return "chest_too_narrow";
     case Rejection::kNotFinite: return "not_finite";
   }
   return "unknown";
@@ -409,6 +410,8 @@ void DetectorConfig::validate() const {
           "slice_half_height_m", ">= 0 m");
   require(min_slice_points >= 3, "min_slice_points", ">= 3");
   require(finite_positive(max_slice_width_m), "max_slice_width_m", "> 0 m");
+  require(std::isfinite(min_slice_width_m) && min_slice_width_m >= 0.0 && min_slice_width_m < max_slice_width_m,
+          "min_slice_width_m", "0 m .. max_slice_width_m");
   require(finite_positive(max_head_width_m), "max_head_width_m", "> 0 m");
   require(std::isfinite(head_width_below_nose_m) && head_width_below_nose_m >= 0.0,
           "head_width_below_nose_m", ">= 0 m");
@@ -1325,6 +1328,10 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     rej.chest_width_m = (sx1 - sx0) + cell;
     if (sx1 - sx0 > c.max_slice_width_m) {
       reject(Rejection::kChestTooWide);
+      continue;
+    }
+    if (rej.chest_width_m < c.min_slice_width_m) {
+      reject(Rejection::kChestTooNarrow);
       continue;
     }
     // Body shape: a head no wider than max_head_width_m on a neck clearly narrower than the

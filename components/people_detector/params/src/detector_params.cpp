@@ -128,6 +128,8 @@ DetectorConfig detector_config_from(Parameters& p) {
                                            "fewest chest slice points for a detection");
   c.max_slice_width_m = p.get_in_range<double>("max_slice_width_m", c.max_slice_width_m, 0.05,
                                                5.0, "a wider chest slice is not a person, m");
+  c.min_slice_width_m = p.get_in_range<double>("min_slice_width_m", c.min_slice_width_m, 0.0, 1.0,
+                                               "nor a narrower one, m");
   c.head_width_below_nose_m = p.get_in_range<double>(
       "head_width_below_nose_m", c.head_width_below_nose_m, 0.0, 0.5,
       "head width: the narrowest row this far below the nose level up to it, m");

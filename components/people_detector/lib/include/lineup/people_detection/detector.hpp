@@ -140,6 +140,10 @@ struct DetectorConfig {
   bool slice_column_mean = true;
   int min_slice_points = 12;           // fewer points in the chest slice: no detection
   double max_slice_width_m = 0.9;      // a wider chest slice is not a person
+  // Nor a narrower one: a body seen from the side is its chest's depth wide (0.17 m the least
+  // seen on the accuracy grids); a quarter of the false persons in furnished rooms were slivers
+  // 4-9 cm wide at the furniture's edges.
+  double min_slice_width_m = 0.12;
   // Body shape (against furniture and walls of person height, which are as wide at the "neck"
   // as above and below it). Widths are the cluster's extents across the rows: the head's
   // narrowest row from head_width_below_nose_m below the nose level up to it (below a hat's
@@ -290,6 +294,7 @@ enum class Rejection : std::uint8_t {
   kNoNeck,             // no row in the neck search window
   kFewChestPoints,     // chest slice below min_slice_points
   kChestTooWide,       // chest slice wider than max_slice_width_m
+  kChestTooNarrow,     // chest slice narrower than min_slice_width_m
   kNeckWideForChest,   // neck wider than max_neck_to_chest_width x chest
   kHeadTooWide,        // head wider than max_head_width_m
   kNeckWideForHead,    // neck wider than max_neck_to_head_width x head
