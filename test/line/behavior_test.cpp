@@ -780,8 +780,10 @@ TEST_CASE("behaviour in line: asked, the answer counts when the line ahead is lo
   REQUIRE(rig.run_until([&] { return rig.b.state() != State::kInLine; }, 30.0));
   CHECK(rig.said.size() == 1);
   CHECK(rig.b.detail() == "the person in front is not in line: joining behind the next");
-  // Behind the nearest known ahead of them, where they were last seen (not seen lately, they
-  // still count; the head of the line instead would cut in before them).
+  // Behind the one who moved up, where they were last seen: not seen lately, they still count
+  // (the head of the line instead would cut in before them), and their track from before they
+  // moved up (at x = -0.8, hidden behind the one in front since) is not taken for them (joining
+  // behind it would be joining behind the bystander: 0.95 m from here).
   REQUIRE(rig.b.line().join_pose);
   const Vec2 g{0.0, 0.7}, f = position(rig.people[2].pose);
   const Vec2 expect = g + 0.85 * unit(heading(g, f));

@@ -992,23 +992,23 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       });
       const int gap_rows = static_cast<int>(std::lround(c.head_join_gap_m / cell));
       const int overhang = static_cast<int>(std::lround(c.head_join_overhang_m / cell));
-      // Second way, when the first finds no body: a small blob resting on a body anywhere along
-      // its underside. Seen from the side with the arm split off as the body, the rest of the
-      // torso goes with the head and reaches down beside the arm, so the head blob's lowest rows
-      // are not where it meets the body; and a spur on the body's top can narrow its top rows
-      // away from the head. Cells of the small blob with a body's cell at most head_join_gap_m
-      // below them (or up to kContactCells above, beside them) and kContactCells to a side
-      // touch that body; at least head_join_contact_cells of them, the small blob's top above
-      // the body's and a mean depth step across the contact of at most head_join_depth_m join
-      // it to the body it touches most.
+      // Second way, when the first finds no body: a blob too small to be kept alone, resting on
+      // another anywhere along its underside. Seen from the side with the arm split off as the
+      // body, the rest of the torso goes with the head and reaches down beside the arm, so the
+      // head blob's lowest rows are not where it meets the body; a spur on the body's top can
+      // narrow its top rows away from the head; or both halves are too small alone. Cells of
+      // the blob with another's cell at most head_join_gap_m below them (or up to kContactCells
+      // above, beside them) and kContactCells to a side touch that one; at least
+      // head_join_contact_cells of them, the blob's top above the other's and a mean depth step
+      // across the contact of at most head_join_depth_m join it to the one it touches most.
       constexpr int kContactCells = 2;
       std::vector<int> contact_b(blobs.size(), -1);
       if (c.head_join_contact_cells > 0) {
         for_filled([&](int i, int, int) { label[static_cast<std::size_t>(i)] = blob_of(i); });
         struct Contact {
-          int b;          // the body
-          int n;          // cells of the small blob touching it
-          double dz_sum;  // the sum over those cells of the smallest depth step to the body
+          int b;          // the blob touched
+          int n;          // cells of the blob too small alone touching it
+          double dz_sum;  // the sum over those cells of the smallest depth step to it
         };
         std::vector<std::vector<Contact>> contacts(blobs.size());
         std::vector<Contact> near_bodies;  // of one cell

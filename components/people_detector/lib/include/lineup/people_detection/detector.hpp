@@ -116,11 +116,12 @@ struct DetectorConfig {
   // top rows left are the inner shoulder only (a broad person seen from the side at 1.3 m: the
   // neck 2 cm beyond them, the head lost).
   double head_join_overhang_m = 0.04;
-  // Or, when no body lies under it so, a small blob touching a body (cells within 2 cm of each
-  // other in the map) along at least head_join_contact_cells of its cells, its top above the
-  // body's and the mean depth step across the contact within head_join_depth_m, joins the body
-  // it touches most. With the arm split off as the body, the rest of a torso seen from the side
-  // goes with the head and reaches down beside the arm. 0: off.
+  // Or, when no body lies under it so: a cluster too small to be kept alone (below
+  // min_cluster_cells, scaled) that touches another (their cells within 2 cm sideways, from 2 cm
+  // above to head_join_gap_m below) along at least head_join_contact_cells of its cells, its top
+  // above the other's and the mean depth step across the contact within head_join_depth_m,
+  // joins the one it touches most. With the arm split off as the body, the rest of a torso seen
+  // from the side goes with the head and reaches down beside the arm. 0: off.
   int head_join_contact_cells = 10;
   // A cluster whose top profile (highest row per column) has two peaks above min_person_top_m
   // at least split_min_separation_m apart, with a dip of at least split_min_dip_m between
