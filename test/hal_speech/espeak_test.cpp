@@ -153,8 +153,8 @@ TEST_CASE("the speech component with backend espeak reports speech/status and wr
   REQUIRE(host.status().at(0).state == lineup::ComponentState::kActive);
   // The "Hi." said (there may be several, all request 1) is still going: the last status of
   // request 1 is not FINISHED or CANCELLED. (Counting QUEUED against the ends instead waited
-  // 20 s in vain once in a clean-clone ctest, most likely for a repeat's QUEUED that has no end
-  // of its own.)
+  // 20 s in vain once in a clean-clone ctest: with "Hi." flooded, as below before the 250 ms,
+  // statuses were lost to the writer's history and some QUEUED never had its end.)
   auto host_speaking = [&] {
     std::lock_guard<std::mutex> lock(m);
     std::optional<std::uint8_t> last;

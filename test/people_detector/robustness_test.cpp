@@ -18,9 +18,10 @@
 #include <string>
 #include <vector>
 
+#include <lineup/core/parameters.hpp>
+
 #include "lineup/people_detection/detector.hpp"
 #include "lineup/people_detection/detector_params.hpp"
-#include <lineup/core/parameters.hpp>
 #include "lineup/people_detection/head_mount.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
 #include "scenes.hpp"

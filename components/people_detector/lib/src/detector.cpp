@@ -966,11 +966,11 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       any_dropped = any_dropped || !b.kept;
     }
     if ((any_small && any_big) || (c.head_join_contact_cells > 0 && any_dropped && blobs.size() >= 2)) {
-      auto blob_of = [&](int i) {
-        return root_cluster[static_cast<std::size_t>(find_root(parent, i))];
-      };
+      // Each cell's blob (-1: none), once; `label` is scratch here until the clusters are
+      // numbered below.
       for_filled([&](int i, int ix, int ih) {
-        const int bi = blob_of(i);
+        const int bi = root_cluster[static_cast<std::size_t>(find_root(parent, i))];
+        label[static_cast<std::size_t>(i)] = bi;
         if (bi < 0) return;
         Blob& b = blobs[static_cast<std::size_t>(bi)];
         b.lo_ix = std::min(b.lo_ix, ix);
@@ -980,7 +980,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       });
       const int end_rows = std::max(1, static_cast<int>(std::lround(0.03 / cell)));
       for_filled([&](int i, int ix, int ih) {
-        const int bi = blob_of(i);
+        const int bi = label[static_cast<std::size_t>(i)];
         if (bi < 0) return;
         Blob& b = blobs[static_cast<std::size_t>(bi)];
         if (b.big ? ih > b.hi_ih - end_rows : ih < b.lo_ih + end_rows) {
@@ -1004,7 +1004,6 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       constexpr int kContactCells = 2;
       std::vector<int> contact_b(blobs.size(), -1);
       if (c.head_join_contact_cells > 0) {
-        for_filled([&](int i, int, int) { label[static_cast<std::size_t>(i)] = blob_of(i); });
         struct Contact {
           int b;          // the blob touched
           int n;          // cells of the blob too small alone touching it

@@ -104,7 +104,7 @@ DetectorConfig detector_config_from(Parameters& p) {
                                                   "... its middle at most this beyond the body's top extent, m");
   c.head_join_contact_cells = p.get_in_range<int>(
       "head_join_contact_cells", c.head_join_contact_cells, 0, 1000000,
-      "or a small cluster touching a body along this many cells joins it (0: off), cells");
+      "or a cluster too small alone touching another along this many cells joins it (0: off), cells");
   c.split_min_separation_m = p.get_in_range<double>(
       "split_min_separation_m", c.split_min_separation_m, 0.002, 2.0,
       "two head peaks of a cluster at least this far apart split it, m");

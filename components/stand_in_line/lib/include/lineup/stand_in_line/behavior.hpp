@@ -175,7 +175,8 @@ class Behavior {
   const BehaviorConfig& config() const { return cfg_; }
   const PersonalSpace& personal_space() const { return ps_; }
   int replans() const { return replans_; }
-  // Ways round given up, blocked on them by nothing that could be gone round (SEARCHING).
+  // Ways round given up, blocked on them by nothing that could be gone round (SEARCHING,
+  // APPROACHING).
   int waypoints_given_up() const { return static_cast<int>(given_up_M_.size()); }
   // Detections dropped as seen straight behind legs nearer than the camera sees people.
   int phantoms_dropped() const { return phantoms_dropped_; }
