@@ -200,7 +200,7 @@ std::string to_json(const pd::DetectionResult& r, const cv::Size& size) {
          ",\"z_m\":" + num(c.z_m) + ",\"top_m\":" + num(c.top_m) +
          ",\"cells\":" + std::to_string(c.cells) + ",\"chest_width_m\":" + num(c.chest_width_m) +
          ",\"neck_width_m\":" + num(c.neck_width_m) + ",\"head_width_m\":" + num(c.head_width_m) +
-         ",\"chest_score\":" + num(c.chest_score) + "}";
+         ",\"chest_line_rms_m\":" + num(c.chest_line_rms_m) + ",\"chest_score\":" + num(c.chest_score) + "}";
   }
   return s + "]}";
 }

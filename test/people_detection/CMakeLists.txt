@@ -3,7 +3,9 @@ add_executable(lineup_people_detection_tests detector_test.cpp)
 target_link_libraries(lineup_people_detection_tests PRIVATE lineup_catch_main
                                                             lineup::people_detection
                                                             lineup::sim_render)
-target_include_directories(lineup_people_detection_tests PRIVATE ${PROJECT_SOURCE_DIR}/test/sim_render)
+# furnished_room.hpp (header only: the bench's rooms) from the detection benches' common folder.
+target_include_directories(lineup_people_detection_tests PRIVATE ${PROJECT_SOURCE_DIR}/test/sim_render
+                                                                 ${PROJECT_SOURCE_DIR}/test/bench/detection_common)
 if(COMMAND lineup_set_warnings)
   lineup_set_warnings(lineup_people_detection_tests)
 endif()

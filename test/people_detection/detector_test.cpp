@@ -20,10 +20,12 @@
 
 #include "lineup/people_detection/detector.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
+#include "furnished_room.hpp"
 #include "scenes.hpp"
 
 namespace pd = lineup::people_detection;
 namespace lr = lineup::sim::render;
+namespace det = lineup::bench::detection;
 using lineup::sim::Person;
 using lineup::sim::Pose2;
 
@@ -512,6 +514,46 @@ TEST_CASE("pillars of person height: the flat-top check removes them", "[people_
   CHECK(with_check < without_check);
 }
 
+// The accuracy bench's furnished rooms (furnished_room.hpp) where the straightness check
+// (min_chest_line_rms_m, flat_chest_facing_rad) turned false persons down on the reduced grid:
+// a face of furniture seen face-on is straight in the chest slice, where a person's front or
+// back is an arc (the chest, the arms further back at its sides). Each room is drawn 8 times
+// with other noise than the bench's; whether a face passes the other checks depends on it
+// (measured: 2 false persons with the check, 9 without).
+TEST_CASE("furnished rooms: flat faces of furniture are not people", "[people_detection]") {
+  Fixture fx;
+  pd::DetectorConfig no_flat;
+  no_flat.min_chest_line_rms_m = 0.0;
+  pd::PeopleDetector without(no_flat);
+  const std::vector<int> rooms = {47, 373, 471};
+  det::Rng rng(424242);
+  int with_check = 0, flat = 0, without_check = 0;
+  for (int i = 0; i <= rooms.back(); ++i) {
+    Pose2 robot;
+    const lr::StaticScene scene = det::furnished_room(rng, robot);
+    if (std::find(rooms.begin(), rooms.end(), i) == rooms.end()) continue;
+    for (std::uint64_t seed = 0; seed < 8; ++seed) {
+      fx.renderer.render(scene, {}, robot, lr::HeadState{0.0, 0.0},
+                         7000 + 10 * static_cast<std::uint64_t>(i) + seed, fx.frame);
+      const auto res = fx.detect_frame(fx.detector);
+      check_finite(res);
+      with_check += static_cast<int>(res.people.size());
+      for (const auto& r : res.rejected) {
+        if (r.reason != pd::Rejection::kChestFlat) continue;
+        ++flat;
+        CHECK(r.chest_line_rms_m < pd::DetectorConfig{}.min_chest_line_rms_m);
+        CHECK(r.chest_width_m >= pd::DetectorConfig{}.min_slice_width_m);
+      }
+      without_check += static_cast<int>(fx.detect_frame(without).people.size());
+    }
+  }
+  std::printf("[detect] furnished rooms: %d false persons with the straightness check (%d flat "
+              "slices), %d without\n", with_check, flat, without_check);
+  CHECK(flat >= 6);
+  CHECK(without_check >= 6);
+  CHECK(2 * with_check <= without_check);
+}
+
 TEST_CASE("side view: the head is joined to the body", "[people_detection]") {
   Fixture fx;
   for (const double theta : {kPi / 2, -kPi / 2}) {
@@ -695,6 +737,8 @@ TEST_CASE("turned-down clusters are reported with the check that failed", "[peop
       {"chest width", [](pd::DetectorConfig& c) { c.max_slice_width_m = 0.05; c.min_slice_width_m = 0.0; },
        pd::Rejection::kChestTooWide},
       {"chest narrow", [](pd::DetectorConfig& c) { c.min_slice_width_m = 0.8; }, pd::Rejection::kChestTooNarrow},
+      {"chest flat", [](pd::DetectorConfig& c) { c.min_chest_line_rms_m = 0.4; c.flat_chest_facing_rad = 1.5; },
+       pd::Rejection::kChestFlat},
       {"chest score", [](pd::DetectorConfig& c) { c.min_chest_score = 1.5; }, pd::Rejection::kChestScore},
       {"flat top", [](pd::DetectorConfig& c) { c.flat_top_head_width_m = 0.05; c.flat_top_neck_to_head = 0.1; },
        pd::Rejection::kFlatTop},
@@ -718,6 +762,10 @@ TEST_CASE("turned-down clusters are reported with the check that failed", "[peop
       CHECK(r.chest_score < 1.5);
       CHECK(r.neck_width_m > 0.0);
       CHECK(r.neck_width_m < r.chest_width_m);
+    }
+    if (k.reason == pd::Rejection::kChestFlat) {
+      CHECK(r.chest_line_rms_m > 0.01);  // a person's chest slice, seen from the front
+      CHECK(r.chest_line_rms_m < 0.4);
     }
     if (k.reason == pd::Rejection::kHeadTooWide || k.reason == pd::Rejection::kFlatTop) {
       CHECK(r.head_width_m > 0.05);

@@ -376,4 +376,16 @@ TEST_CASE("the component's parameters: row pairs and 3 px blocks by default, Ste
   const pd::DetectorConfig every = load("{disparity_row_step: 1, block_size_px: 7}");
   CHECK(every.disparity.row_step == 1);
   CHECK(every.disparity.block_size_px == 7);
+  // The flat-chest check: degrees in the config, radians in the detector; a bad value is named.
+  CHECK(sgbm.min_chest_line_rms_m == Approx(0.006));
+  CHECK(sgbm.flat_chest_facing_rad == Approx(20.0 * 3.14159265358979 / 180.0));
+  const pd::DetectorConfig flat = load("{flat_chest_facing_deg: 45, min_chest_line_rms_m: 0}");
+  CHECK(flat.flat_chest_facing_rad == Approx(3.14159265358979 / 4.0));
+  CHECK(flat.min_chest_line_rms_m == 0.0);
+  try {
+    load("{flat_chest_facing_deg: 120}");
+    FAIL("an out-of-range flat_chest_facing_deg was accepted");
+  } catch (const std::exception& e) {
+    CHECK(std::string(e.what()).find("flat_chest_facing_deg") != std::string::npos);
+  }
 }

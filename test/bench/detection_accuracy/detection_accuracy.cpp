@@ -26,6 +26,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "bench_people.hpp"
+#include "furnished_room.hpp"
 #include "lineup/sim/render/image_io.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
 #include "pcl_people.hpp"
@@ -81,33 +82,6 @@ bool touches_border(const lr::StereoFrame& f, std::uint32_t id) {
 
 const char* facing_name(pd::Facing f) {
   return f == pd::Facing::kFront ? "front" : f == pd::Facing::kBack ? "back" : "unknown";
-}
-
-// Rooms of walls and furniture, nobody in them: the robot at a random place, boxes of counter,
-// table, shelf, cabinet, pillar and coat-stand sizes in front of it (within 1-4.5 m).
-lr::StaticScene empty_scene(det::Rng& rng, Pose2& robot) {
-  const double w = rng.uniform(5.0, 8.0), h = rng.uniform(4.0, 7.0);
-  auto map = lr::test::room_map(w, h, 0.0, 0.0);
-  struct Kind {
-    double l, d, h;
-  };
-  const Kind kinds[] = {{1.8, 0.6, 1.05}, {1.2, 0.8, 0.75}, {0.9, 0.35, 1.8},
-                        {0.8, 0.5, 1.2},  {0.4, 0.4, 2.5},  {0.3, 0.3, 1.75}};
-  robot = {rng.uniform(0.6, 1.5), rng.uniform(1.0, h - 1.0), rng.uniform(-0.4, 0.4)};
-  std::vector<lr::Box> boxes;
-  const int n = 2 + static_cast<int>(rng.next() % 4);
-  for (int i = 0; i < n; ++i) {
-    const Kind& k = kinds[rng.next() % 6];
-    const double r = rng.uniform(1.0, 4.5), a = robot.theta_rad + rng.uniform(-0.5, 0.5);
-    lr::Box b;
-    b.pose = {robot.x_m + r * std::cos(a), robot.y_m + r * std::sin(a), rng.uniform(0.0, det::kPi)};
-    b.length_m = k.l;
-    b.depth_m = k.d;
-    b.height_m = k.h;
-    b.texture_seed = static_cast<std::uint32_t>(rng.next() % 1000);
-    boxes.push_back(b);
-  }
-  return lr::StaticScene(map, boxes);
 }
 
 std::vector<double> parse_list(const std::string& s, const char* what) {
@@ -170,8 +144,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(-30.0, 30.0));
   std::string dump_dir;
   app.add_option("--dump-misses", dump_dir,
-                 "write the stereo pair of every missed person in view to this directory "
-                 "(miss_<frame>_{left,right}.png, for lineup detect --topdown)");
+                 "write the stereo pair of every missed person in view, and of every empty "
+                 "frame with a false person, to this directory (miss_<trial>_{left,right}.png, "
+                 "false_<frame>_{left,right}.png; for lineup detect --topdown)");
   app.add_flag("--quick", quick, "smoke run: a tiny grid");
   CLI11_PARSE(app, argc, argv);
   if (quick) {
@@ -308,13 +283,13 @@ int main(int argc, char** argv) {
     csv << "frame,boxes,detections,pcl_detections\n";
     // Every false person with its shape measurements and the box nearest to it.
     std::ofstream fcsv(out_dir + "/false_persons.csv");
-    fcsv << "frame,det_x_m,det_z_m,height_m,head_width_m,neck_width_m,chest_width_m,chest_score,"
+    fcsv << "frame,det_x_m,det_z_m,height_m,head_width_m,neck_width_m,chest_width_m,chest_line_rms_m,chest_score,"
             "head_found,head_score,cluster_cells,confidence,box_length_m,box_depth_m,box_height_m,"
             "box_distance_m,box_yaw_to_view_deg,box_offset_m\n";
     det::Rng rng(424242);
     for (int i = 0; i < empty_frames; ++i) {
       Pose2 robot;
-      const lr::StaticScene scene = empty_scene(rng, robot);
+      const lr::StaticScene scene = det::furnished_room(rng, robot);
       renderer.render(scene, {}, robot, lr::HeadState{0.0, tilt_rad}, frame_seed++, frame);
       const det::FrameInput in = det::input_of(frame, tilt_rad);
       const pd::DisparityImage disp = detector.compute_disparity(in.left, in.right);
@@ -335,7 +310,8 @@ int main(int argc, char** argv) {
           }
         }
         fcsv << i << ',' << d.x_m << ',' << d.z_m << ',' << d.height_m << ',' << d.head_width_m << ','
-             << d.neck_width_m << ',' << d.chest_width_m << ',' << d.chest.score << ',' << d.head.found
+             << d.neck_width_m << ',' << d.chest_width_m << ',' << d.chest_line_rms_m << ',' << d.chest.score
+             << ',' << d.head.found
              << ',' << d.head.score << ',' << d.cluster_cells << ',' << d.confidence;
         if (best) {
           const double view = lineup::geom::heading_to(lineup::geom::position(robot), lineup::geom::position(best->pose));
@@ -346,6 +322,12 @@ int main(int argc, char** argv) {
           fcsv << ",,,,,,";
         }
         fcsv << '\n';
+      }
+      if (!dump_dir.empty() && !res.people.empty()) {
+        std::filesystem::create_directories(dump_dir);
+        const std::string stem = dump_dir + "/false_" + std::to_string(i);
+        lr::write_png(frame.left, stem + "_left.png");
+        lr::write_png(frame.right, stem + "_right.png");
       }
       empty_false += static_cast<int>(res.people.size());
       empty_pcl_false += pcl_n;
@@ -360,7 +342,7 @@ int main(int argc, char** argv) {
            "truth_orientation_deg,truth_view_cos,in_view,detected,detections,false_persons,det_x_m,"
            "det_z_m,depth_err_m,horiz_err_m,pos_err_m,orient_err_deg,facing,truth_facing,"
            "facing_right,confidence,pcl_detected,pcl_x_m,pcl_z_m,pcl_err_m,pcl_false,"
-           "cpu_disparity_ms,cpu_ours_ms,cpu_pcl_ms,height_m,head_width_m,neck_width_m,chest_width_m,"
+           "cpu_disparity_ms,cpu_ours_ms,cpu_pcl_ms,height_m,head_width_m,neck_width_m,chest_width_m,chest_line_rms_m,"
            "chest_score,head_found,head_score,cluster_cells,head_offset_hough_m,head_offset_silhouette_m,"
            "miss_reason,miss_top_m,miss_cells,miss_chest_width_m,miss_neck_width_m,miss_head_width_m,"
            "miss_chest_score,miss_m,clusters\n";
@@ -376,7 +358,8 @@ int main(int argc, char** argv) {
           << t.d.confidence << ',' << t.pcl_detected << ',' << t.pcl_x_m << ',' << t.pcl_z_m
           << ',' << t.pcl_err_m << ',' << t.pcl_false << ',' << t.cpu_disparity_ms << ','
           << t.cpu_ours_ms << ',' << t.cpu_pcl_ms << ',' << t.d.height_m << ',' << t.d.head_width_m
-          << ',' << t.d.neck_width_m << ',' << t.d.chest_width_m << ',' << t.d.chest.score << ','
+          << ',' << t.d.neck_width_m << ',' << t.d.chest_width_m << ',' << t.d.chest_line_rms_m << ','
+          << t.d.chest.score << ','
           << t.d.head.found << ',' << t.d.head.score << ',' << t.d.cluster_cells << ','
           << t.d.head_offset_hough_m << ',' << t.d.head_offset_silhouette_m << ','
           << t.miss_reason << ',' << t.miss.top_m << ',' << t.miss.cells << ','

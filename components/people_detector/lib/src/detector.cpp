@@ -316,6 +316,44 @@ HoughFit hough_fit(const std::vector<WPoint>& pts, const HoughModel& m, HoughScr
   return fit;
 }
 
+// The points' total-least-squares line: the weighted RMS distance of the points from it (the
+// square root of the smaller eigenvalue of their weighted covariance), its direction and the
+// points' weighted mean. rms 0 for fewer than two points.
+struct LineFit {
+  double rms_m = 0.0;
+  double dir_x = 1.0, dir_z = 0.0;  // unit
+  double mean_x = 0.0, mean_z = 0.0;
+};
+LineFit fit_line(const std::vector<WPoint>& pts) {
+  LineFit fit;
+  double sw = 0.0, mx = 0.0, mz = 0.0;
+  for (const WPoint& p : pts) {
+    sw += p.weight;
+    mx += p.weight * p.x;
+    mz += p.weight * p.z;
+  }
+  if (pts.size() < 2 || !(sw > 0.0)) return fit;
+  mx /= sw;
+  mz /= sw;
+  double sxx = 0.0, szz = 0.0, sxz = 0.0;
+  for (const WPoint& p : pts) {
+    const double dx = p.x - mx, dz = p.z - mz;
+    sxx += p.weight * dx * dx;
+    szz += p.weight * dz * dz;
+    sxz += p.weight * dx * dz;
+  }
+  const double half_tr = 0.5 * (sxx + szz);
+  const double disc = std::sqrt(std::max(0.0, half_tr * half_tr - (sxx * szz - sxz * sxz)));
+  fit.rms_m = std::sqrt(std::max(0.0, (half_tr - disc) / sw));
+  // The major axis of the covariance.
+  const double angle = 0.5 * std::atan2(2.0 * sxz, sxx - szz);
+  fit.dir_x = std::cos(angle);
+  fit.dir_z = std::sin(angle);
+  fit.mean_x = mx;
+  fit.mean_z = mz;
+  return fit;
+}
+
 // Union-find over cell indices.
 int find_root(std::vector<int>& parent, int i) {
   while (parent[static_cast<std::size_t>(i)] != i) {
@@ -341,6 +379,7 @@ const char* to_string(Rejection r) {
     case Rejection::kChestScore: return "chest_score";
     case Rejection::kCutOff: return "cut_off";
     case Rejection::kChestTooNarrow: return "chest_too_narrow";
+    case Rejection::kChestFlat: return "chest_flat";
     case Rejection::kNotFinite: return "not_finite";
   }
   return "unknown";
@@ -412,6 +451,10 @@ void DetectorConfig::validate() const {
   require(finite_positive(max_slice_width_m), "max_slice_width_m", "> 0 m");
   require(std::isfinite(min_slice_width_m) && min_slice_width_m >= 0.0 && min_slice_width_m < max_slice_width_m,
           "min_slice_width_m", "0 m .. max_slice_width_m");
+  require(std::isfinite(min_chest_line_rms_m) && min_chest_line_rms_m >= 0.0 && min_chest_line_rms_m <= 0.5,
+          "min_chest_line_rms_m", "0..0.5 m");
+  require(std::isfinite(flat_chest_facing_rad) && flat_chest_facing_rad >= 0.0 && flat_chest_facing_rad <= kPi / 2.0,
+          "flat_chest_facing_rad", "0..pi/2");
   require(finite_positive(max_head_width_m), "max_head_width_m", "> 0 m");
   require(std::isfinite(head_width_below_nose_m) && head_width_below_nose_m >= 0.0,
           "head_width_below_nose_m", ">= 0 m");
@@ -1333,6 +1376,17 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       reject(Rejection::kChestTooNarrow);
       continue;
     }
+    const LineFit line = fit_line(chest_pts);
+    rej.chest_line_rms_m = line.rms_m;
+    // Face-on: the line's angle to the line of sight through the slice's mean is at least
+    // pi/2 - flat_chest_facing_rad.
+    const double ray_m = std::hypot(line.mean_x, line.mean_z);
+    const bool face_on = ray_m > 0.0 && std::abs(line.dir_x * line.mean_x + line.dir_z * line.mean_z) <
+                                            ray_m * std::sin(c.flat_chest_facing_rad);
+    if (face_on && rej.chest_line_rms_m < c.min_chest_line_rms_m) {
+      reject(Rejection::kChestFlat);
+      continue;
+    }
     // Body shape: a head no wider than max_head_width_m on a neck clearly narrower than the
     // head and the chest. Furniture and walls of person height are as wide at the "neck" as
     // above and below it. Widths are row extents (the neck: the 3-row mean found above).
@@ -1460,6 +1514,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     det.head_width_m = std::isfinite(head_w) ? head_w : 0.0;
     det.neck_width_m = neck_w;
     det.chest_width_m = chest_w;
+    det.chest_line_rms_m = rej.chest_line_rms_m;
     bool finite = true;
     for (double v : {det.x_m, det.z_m, det.p_C_y_m, det.p_C_z_m, det.orientation_rad,
                      det.confidence, det.head.x_m, det.head.z_m}) {

@@ -3,6 +3,7 @@
 #include <lineup/core/parameters.hpp>
 
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,8 @@
 namespace lineup::people_detection {
 
 namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // "DetectorConfig.disparity.block_size_px: expected ..." -> "block_size_px".
 std::string key_of(const std::string& what, const char* prefix) {
@@ -130,6 +133,13 @@ DetectorConfig detector_config_from(Parameters& p) {
                                                5.0, "a wider chest slice is not a person, m");
   c.min_slice_width_m = p.get_in_range<double>("min_slice_width_m", c.min_slice_width_m, 0.0, 1.0,
                                                "nor a narrower one, m");
+  c.min_chest_line_rms_m = p.get_in_range<double>(
+      "min_chest_line_rms_m", c.min_chest_line_rms_m, 0.0, 0.5,
+      "nor a straight one facing the camera: RMS distance of the chest slice from its best-fit line, m (0: off)");
+  c.flat_chest_facing_rad =
+      p.get_in_range<double>("flat_chest_facing_deg", c.flat_chest_facing_rad / kDegToRad, 0.0, 90.0,
+                             "... with that line within this of square to the line of sight, degrees") *
+      kDegToRad;
   c.head_width_below_nose_m = p.get_in_range<double>(
       "head_width_below_nose_m", c.head_width_below_nose_m, 0.0, 0.5,
       "head width: the narrowest row this far below the nose level up to it, m");

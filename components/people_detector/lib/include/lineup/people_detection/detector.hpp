@@ -145,6 +145,15 @@ struct DetectorConfig {
   // seen on the accuracy grids); a quarter of the false persons in furnished rooms were slivers
   // 4-9 cm wide at the furniture's edges.
   double min_slice_width_m = 0.12;
+  // Nor a straight one facing the camera: seen from the front or the back a chest slice is an
+  // arc (the chest's front or back, the arms further back at its sides), a face of furniture
+  // a line. A slice whose points (weighted) lie within min_chest_line_rms_m RMS of their
+  // best-fit line, that line within flat_chest_facing_rad of square to the line of sight, is a
+  // flat face. Facing the camera, the accuracy grids' people were at least 1.49 cm from their
+  // line; seen obliquely a person can be as straight as 0.56 cm (in line, seen from beside the
+  // line), so oblique slices are kept. min_chest_line_rms_m 0: no such check.
+  double min_chest_line_rms_m = 0.006;
+  double flat_chest_facing_rad = 0.3490658503988659;  // 20 degrees (config: flat_chest_facing_deg)
   // Body shape (against furniture and walls of person height, which are as wide at the "neck"
   // as above and below it). Widths are the cluster's extents across the rows: the head's
   // narrowest row from head_width_below_nose_m below the nose level up to it (below a hat's
@@ -270,6 +279,7 @@ struct Detection {
   double head_width_m = 0.0;   // narrowest row just below the nose level (0: too few head points)
   double neck_width_m = 0.0;   // the neck row (3-row mean)
   double chest_width_m = 0.0;  // the chest slice
+  double chest_line_rms_m = 0.0;  // the chest slice's RMS distance from its best-fit line
   // The head's offset from the chest towards the camera-facing side of the minor axis (> 0: the
   // head juts towards the camera, a front view), from the Hough centres and from the silhouettes.
   double head_offset_hough_m = 0.0;
@@ -296,6 +306,7 @@ enum class Rejection : std::uint8_t {
   kFewChestPoints,     // chest slice below min_slice_points
   kChestTooWide,       // chest slice wider than max_slice_width_m
   kChestTooNarrow,     // chest slice narrower than min_slice_width_m
+  kChestFlat,          // chest slice straight and facing the camera (min_chest_line_rms_m)
   kNeckWideForChest,   // neck wider than max_neck_to_chest_width x chest
   kHeadTooWide,        // head wider than max_head_width_m
   kNeckWideForHead,    // neck wider than max_neck_to_head_width x head
@@ -317,6 +328,7 @@ struct RejectedCluster {
   double neck_width_m = 0.0;
   double head_width_m = 0.0;
   double chest_score = 0.0;
+  double chest_line_rms_m = 0.0;  // RMS distance of the chest slice from its best-fit line
 };
 
 struct DetectionResult {
