@@ -149,9 +149,10 @@ struct DetectorConfig {
   // arc (the chest's front or back, the arms further back at its sides), a face of furniture
   // a line. A slice whose points (weighted) lie within min_chest_line_rms_m RMS of their
   // best-fit line, that line within flat_chest_facing_rad of square to the line of sight, is a
-  // flat face. Facing the camera, the accuracy grids' people were at least 1.49 cm from their
-  // line; seen obliquely a person can be as straight as 0.56 cm (in line, seen from beside the
-  // line), so oblique slices are kept. min_chest_line_rms_m 0: no such check.
+  // flat face. With their line within 30 degrees of square, the accuracy grids' people were at
+  // least 1.49 cm from it; but a person in line seen from beside the line measured 0.56-0.95 cm,
+  // their line 29 degrees from square (people_detector_sim_test), so the check keeps to 20
+  // degrees and 0.6 cm. min_chest_line_rms_m 0: no such check.
   double min_chest_line_rms_m = 0.006;
   double flat_chest_facing_rad = 0.3490658503988659;  // 20 degrees (config: flat_chest_facing_deg)
   // Body shape (against furniture and walls of person height, which are as wide at the "neck"
