@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -378,9 +379,9 @@ TEST_CASE("the component's parameters: row pairs and 3 px blocks by default, Ste
   CHECK(every.disparity.block_size_px == 7);
   // The flat-chest check: degrees in the config, radians in the detector; a bad value is named.
   CHECK(sgbm.min_chest_line_rms_m == Approx(0.006));
-  CHECK(sgbm.flat_chest_facing_rad == Approx(20.0 * 3.14159265358979 / 180.0));
+  CHECK(sgbm.flat_chest_facing_rad == Approx(20.0 * std::numbers::pi / 180.0));
   const pd::DetectorConfig flat = load("{flat_chest_facing_deg: 45, min_chest_line_rms_m: 0}");
-  CHECK(flat.flat_chest_facing_rad == Approx(3.14159265358979 / 4.0));
+  CHECK(flat.flat_chest_facing_rad == Approx(std::numbers::pi / 4.0));
   CHECK(flat.min_chest_line_rms_m == 0.0);
   try {
     load("{flat_chest_facing_deg: 120}");

@@ -1367,12 +1367,13 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       sx0 = std::min(sx0, p.x);
       sx1 = std::max(sx1, p.x);
     }
-    rej.chest_width_m = (sx1 - sx0) + cell;
+    const double chest_w = (sx1 - sx0) + cell;
+    rej.chest_width_m = chest_w;
     if (sx1 - sx0 > c.max_slice_width_m) {
       reject(Rejection::kChestTooWide);
       continue;
     }
-    if (rej.chest_width_m < c.min_slice_width_m) {
+    if (chest_w < c.min_slice_width_m) {
       reject(Rejection::kChestTooNarrow);
       continue;
     }
@@ -1390,7 +1391,6 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     // Body shape: a head no wider than max_head_width_m on a neck clearly narrower than the
     // head and the chest. Furniture and walls of person height are as wide at the "neck" as
     // above and below it. Widths are row extents (the neck: the 3-row mean found above).
-    const double chest_w = (sx1 - sx0) + cell;
     const double neck_w = best_w * cell;
     rej.neck_width_m = neck_w;
     if (neck_w > c.max_neck_to_chest_width * chest_w) {
