@@ -161,16 +161,16 @@ RangePoints legs_all_round(const Pose2& robot, const std::vector<TruePerson>& pe
   return r;
 }
 
-// The laser stripe on a flat counter face at x = 0.5 (the point of service is 0.5 m from it),
-// seen only from within `reach_m` of the robot's centre.
-RangePoints counter_face(const Pose2& robot, double reach_m = 4.0) {
+// The laser stripe on a flat counter face at x = face_x_m (the point of service is 0.5 m from
+// it), seen only from within `reach_m` of the robot's centre.
+RangePoints counter_face(const Pose2& robot, double reach_m = 4.0, double face_x_m = 0.5) {
   RangePoints p;
   p.laser_valid = p.sonar_valid = true;
-  if (0.5 - robot.x_m > reach_m) return p;
+  if (face_x_m - robot.x_m > reach_m) return p;
   const Vec2 mount = to_world(robot, {0.28, 0.0});
   for (int i = 0; i < 64; ++i) {
     const double a = robot.theta_rad - 0.2618 + 0.5236 * i / 63.0;
-    const double t = (0.5 - mount.x_m) / std::cos(a);
+    const double t = (face_x_m - mount.x_m) / std::cos(a);
     if (t > 0 && t < 4.0) p.laser_R.push_back(to_body(robot, mount + t * unit(a)));
   }
   return p;
@@ -704,6 +704,24 @@ TEST_CASE("behaviour in line: a counter first seen up close still ends the line"
   rig.people.clear();  // served, gone
   CHECK(rig.run_until_state(State::kAtHead, 60.0));
   CHECK(norm(position(rig.robot) - position(kPos)) < 0.2);
+}
+
+// Seed 12976 of the trials: taking an empty head, the robot never recognised the counter's face
+// (here: out of the stripe's reach until the fan covers too little of it). Taken for legs, the
+// face blocked the robot 0.13 m short of the point of service (the face lies 0.5 m beyond it,
+// just beyond where the way ahead counts; 3 cm of localisation error, here, bring it in). Blocked
+// twice, it stood "in line behind what blocks the way" for good. Nobody fits between the robot
+// and the counter there: it is at the head.
+TEST_CASE("behaviour: an unrecognised counter face at the point of service is the head, not someone in front",
+          "[behavior][counter]") {
+  Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+  rig.ranges = [](const Rig& r) { return counter_face(r.robot, 0.62, 0.47); };
+  rig.b.start(kPos, 0.0);
+  const bool at_head = rig.run_until_state(State::kAtHead, 150.0);
+  INFO(to_string(rig.b.state()) << ": " << rig.b.detail());
+  CHECK(at_head);
+  CHECK(norm(position(rig.robot) - position(kPos)) < 0.25);
+  CHECK(rig.b.people_ahead() == 0);
 }
 
 TEST_CASE("behaviour in line: legs are not the counter", "[behavior][counter]") {

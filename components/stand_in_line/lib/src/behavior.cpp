@@ -36,6 +36,10 @@ constexpr double kPhantomHalfWidthM = 0.15;  // a near body hides a person this 
 constexpr double kPhantomBeyondM = 0.3;      // ... who stands at least this much further
 constexpr double kLegSpreadM = 0.1;          // a leg stands this far to the side of the body's centre
 constexpr double kInBandMarginM = 0.1;  // blocked short of the spot: in line when this far inside the band
+// In line this near the point of service: at the head. Someone in front would stand 0.64 m or
+// more from the robot's centre (bodies touching), 0.39 m or more beyond the point of service: in
+// the counter, whose face lies 0.5 m beyond it.
+constexpr double kAtPointOfServiceM = 0.25;
 
 // A goal remembered for something done once per goal (blocked, looked, backed off): the same
 // goal when within 0.3 m.
@@ -929,6 +933,16 @@ Command Behavior::in_line_step(double now_s, const Pose2& X_MR, Command c) {
   }
   const std::optional<Vec2> front = front_person_R(X_MR);
   const double to_pos = norm(position(pos_) - position(X_MR));
+  // Beyond the paper: this near the point of service nobody fits between the robot and the
+  // counter; what the laser sees in front is the counter's face, recognised or not (seed 12976:
+  // never recognised on the way to an empty head, the face blocked the robot 0.13 m short of the
+  // point of service, and it stood in line behind it for good).
+  if (!cfg_.paper_mode && front && to_pos <= kAtPointOfServiceM) {
+    people_ahead_ = 0;
+    set_state(State::kAtHead, "at the head of the line (at the point of service)", now_s);
+    c.v_mps = c.omega_radps = 0.0;
+    return c;
+  }
   if (!front) {
     // Nobody ahead: move up toward the point of service (the counter's smooth face ends it).
     if (to_pos <= cfg_.at_head_radius_m || (counter && counter_m <= 0.52)) {
