@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -324,6 +325,26 @@ struct LineFit {
   double dir_x = 1.0, dir_z = 0.0;  // unit
   double mean_x = 0.0, mean_z = 0.0;
 };
+// Seen in perspective, the bisector of the two lines of sight that graze a body symmetric about
+// its centre misses that centre: toward the nearer of its sides (1.6 cm at 2 m for this file's
+// default chest ellipse turned 45 degrees). For an ellipse (centre cx, cz in the level frame,
+// semi-axes a, b, major axis at angle_rad from +x towards +z): the bisector's bearing less the
+// centre's, rad; none when the camera lies inside it.
+std::optional<double> tangent_bisector_bias(double cx, double cz, double a, double b, double angle_rad) {
+  const double ca = std::cos(angle_rad), sa = std::sin(angle_rad);
+  // The camera, from the centre, in the ellipse's axes scaled to a unit circle.
+  const double pu = (-cx * ca - cz * sa) / a, pv = (cx * sa - cz * ca) / b;
+  const double r = std::hypot(pu, pv);
+  if (!(r > 1.0)) return std::nullopt;
+  const double base = std::atan2(pv, pu), half = std::acos(1.0 / r);
+  double sum = 0.0;
+  for (const double t : {base + half, base - half}) {
+    const double u = a * std::cos(t), v = b * std::sin(t);
+    sum += std::atan2(cx + u * ca - v * sa, cz + u * sa + v * ca);
+  }
+  return 0.5 * sum - std::atan2(cx, cz);
+}
+
 LineFit fit_line(const std::vector<WPoint>& pts) {
   LineFit fit;
   double sw = 0.0, mx = 0.0, mz = 0.0;
@@ -479,6 +500,8 @@ void DetectorConfig::validate() const {
               facing_chest_band_m <= 0.3,
           "facing_chest_band_m", "0..0.3 m");
   require(finite_positive(facing_full_offset_m), "facing_full_offset_m", "> 0 m");
+  require(std::isfinite(silhouette_lateral_max_m) && silhouette_lateral_max_m >= 0.0 && silhouette_lateral_max_m <= 0.5,
+          "silhouette_lateral_max_m", "0..0.5 m");
   for (const auto& [w, name] : {std::pair{facing_hough_lateral_weight, "facing_hough_lateral_weight"},
                                 std::pair{facing_hough_depth_weight, "facing_hough_depth_weight"},
                                 std::pair{facing_silhouette_lateral_weight, "facing_silhouette_lateral_weight"},
@@ -1277,6 +1300,68 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     mz = sz / n;
     return true;
   };
+  // The bearing (atan2(x, z)) of the midpoint between the cluster's outermost cells, averaged
+  // over the rows within band_m of a level: where the lines of sight graze the body on each side.
+  // None when an outline is not the body's own in a third of those rows or more: cut by the
+  // image's side, or by something nearer just beside it (someone in front hides that side).
+  // The image's sides for an outline: the right one, and on the left the band of the matcher's
+  // disparity range, where the left image has no match in the right one; a margin of a few
+  // pixels (a 1 cm cell spans 2.5 px at 2 m, 5 px at 1 m).
+  constexpr double kSideMarginPx = 6.0;
+  const double u_left_px =
+      static_cast<double>((c.disparity.min_disparity_px + c.disparity.num_disparities) * c.disparity.downscale) +
+      kSideMarginPx;
+  const double u_right_px = W - 1 - kSideMarginPx;
+  auto silhouette_bearing = [&](int k, double level_h, double band_m, double& bearing) {
+    const int ih0 = std::max(0, static_cast<int>(std::floor((level_h - band_m - c.min_height_m) / cell)));
+    const int ih1 = std::min(nh - 1, static_cast<int>(std::floor((level_h + band_m - c.min_height_m) / cell)));
+    // Something within this many pixels outside the outline, and this much nearer than it, hides
+    // the body there. Between the two lies the strip of background that only one camera sees
+    // (no disparity): f b (1 / z_near - 1 / z_far), 13 px for someone at 1.8 m before someone
+    // at 2.9 m with f b = 60 px m.
+    constexpr double kBesidePx = 24.0;
+    constexpr double kNearerM = 0.10;
+    // Whether the outline cell ix_edge (depth z_edge) of row ih has, beyond it on the side `step`
+    // (-1: left, +1: right), the image's side or something nearer within kBesidePx: the cells
+    // whose bearing lies in that sliver and whose depth lies between min_depth_m and z_edge -
+    // kNearerM lie within the columns scanned.
+    auto hidden = [&](int ix_edge, int step, int ih, double z_edge) {
+      const double x_edge = x_of(ix_edge);
+      const double u = cx + f * x_edge / z_edge;
+      if (u < u_left_px || u > u_right_px) return true;
+      const double z_far = z_edge - kNearerM;
+      if (z_far <= c.min_depth_m) return false;
+      const double t0 = x_edge / z_edge, t1 = (u + step * kBesidePx - cx) / f;  // tangents of the sliver
+      const double lo_t = std::min(t0, t1), hi_t = std::max(t0, t1);
+      const double x_lo = std::min(lo_t * c.min_depth_m, lo_t * z_far);
+      const double x_hi = std::max(hi_t * c.min_depth_m, hi_t * z_far);
+      const int ix0 = std::max(0, static_cast<int>(std::floor((x_lo + c.max_lateral_m) / cell)));
+      const int ix1 = std::min(nx - 1, static_cast<int>(std::floor((x_hi + c.max_lateral_m) / cell)));
+      for (int ix = ix0; ix <= ix1; ++ix) {
+        if (ix == ix_edge) continue;
+        const double z = map[static_cast<std::size_t>(idx(ix, ih))];
+        if (!(z > 0.0) || z > z_far) continue;
+        const double tz = x_of(ix) / z;
+        if (tz >= lo_t && tz <= hi_t) return true;
+      }
+      return false;
+    };
+    double sum = 0.0;
+    int n = 0, cut = 0;
+    for (int ih = ih0; ih <= ih1; ++ih) {
+      const Row& r = row_of(k, ih);
+      if (r.count < 2) continue;
+      const double z0 = map[static_cast<std::size_t>(idx(r.min_ix, ih))];
+      const double z1 = map[static_cast<std::size_t>(idx(r.max_ix, ih))];
+      if (!(z0 > 0.0) || !(z1 > 0.0)) continue;
+      if (hidden(r.min_ix, -1, ih, z0) || hidden(r.max_ix, 1, ih, z1)) ++cut;
+      sum += 0.5 * (std::atan2(x_of(r.min_ix), z0) + std::atan2(x_of(r.max_ix), z1));
+      ++n;
+    }
+    if (n == 0 || 3 * cut >= n) return false;
+    bearing = sum / n;
+    return true;
+  };
   // The depth of a surface facing the camera: the mean of the nearest quarter of the cluster's
   // cells in rows ih0..ih1 (0 when there are none).
   auto near_depth = [&](int k, int ih0, int ih1) {
@@ -1437,10 +1522,24 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     Detection det;
     det.x_m = chest.x;
     det.z_m = chest.z;
+    if (c.silhouette_lateral_max_m > 0.0) {
+      double bearing = 0.0;
+      const double range_m = std::hypot(chest.x, chest.z);
+      const std::optional<double> bias_rad =
+          tangent_bisector_bias(chest.x, chest.z, c.chest_semi_major_m, c.chest_semi_minor_m, chest.angle_rad);
+      if (bias_rad && silhouette_bearing(k, chest_h, c.facing_chest_band_m, bearing) && range_m > 0.0) {
+        bearing -= *bias_rad;
+        const double across_m = range_m * std::sin(bearing - std::atan2(chest.x, chest.z));
+        if (std::abs(across_m) <= c.silhouette_lateral_max_m) {
+          det.x_m = range_m * std::sin(bearing);
+          det.z_m = range_m * std::cos(bearing);
+        }
+      }
+    }
     const double yl = level.height_m - chest_h;
-    det.p_C_x_m = chest.x;
-    det.p_C_y_m = yl * ct - chest.z * st;
-    det.p_C_z_m = yl * st + chest.z * ct;
+    det.p_C_x_m = det.x_m;
+    det.p_C_y_m = yl * ct - det.z_m * st;
+    det.p_C_z_m = yl * st + det.z_m * ct;
     det.height_m = top_h;
     det.neck_height_m = neck_h;
     det.chest_height_m = chest_h;

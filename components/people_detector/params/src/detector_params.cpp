@@ -203,6 +203,10 @@ DetectorConfig detector_config_from(Parameters& p) {
   c.facing_full_offset_m = p.get_in_range<double>(
       "facing_full_offset_m", c.facing_full_offset_m, 0.001, 1.0,
       "head offset (weighted estimate) of full facing confidence, m");
+  c.silhouette_lateral_max_m = p.get_in_range<double>(
+      "silhouette_lateral_max_m", c.silhouette_lateral_max_m, 0.0, 0.5,
+      "position across the line of sight from the chest silhouette when within this of the Hough "
+      "centre's, m (0: the Hough centre)");
   c.top_margin_px = p.get_in_range<int>("top_margin_px", c.top_margin_px, 0, 1000,
                                         "a person whose top is this near the image top is cut off, px");
   try {

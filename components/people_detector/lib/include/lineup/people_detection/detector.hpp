@@ -29,7 +29,9 @@
 //                    rims widened by a Gaussian of rim_sigma_m (weight falls off from the rim's
 //                    centre). The head circle the same way, in one plane.
 //   7. orientation   the facing direction is the ellipse's minor axis, its sign chosen so that
-//                    the head centre lies ahead of the chest centre.
+//                    the head centre lies ahead of the chest centre. The position: the ellipse
+//                    centre's range, on the bearing of the chest outline's midpoint (corrected
+//                    for perspective) unless that outline is cut (silhouette_lateral_max_m).
 //
 // Frames: the camera optical frame C has x right, y down, z forward. The level frame L shares its
 // origin and x axis and is turned by the tilt (> 0 looks down) so that its y points straight down
@@ -197,6 +199,15 @@ struct DetectorConfig {
   double facing_neck_step_m = 0.03;
   double facing_neck_weight = 0.5;
   double facing_full_offset_m = 0.03;  // head offset (the weighted estimate) of full facing confidence
+
+  // Position across the line of sight. The Hough centre of a fixed ellipse is biased by bodies
+  // wider, deeper or shallower than it, most in diagonal views. The bearing of the midpoint of
+  // the chest rows' outermost cells (within facing_chest_band_m of the chest level; the line of
+  // sight grazes the body there) is size-free for a body symmetric about its centre. It replaces
+  // the Hough centre's bearing (the range stays the Hough's) when the two lie within
+  // silhouette_lateral_max_m of each other across the line of sight (further: the outline is cut,
+  // e.g. by someone nearer). 0: the Hough centre alone.
+  double silhouette_lateral_max_m = 0.10;
 
   // Robustness guards.
   int top_margin_px = 3;  // a person whose top projects this close to the image's top edge (or
