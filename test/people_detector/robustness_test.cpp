@@ -389,4 +389,13 @@ TEST_CASE("the component's parameters: row pairs and 3 px blocks by default, Ste
   } catch (const std::exception& e) {
     CHECK(std::string(e.what()).find("flat_chest_facing_deg") != std::string::npos);
   }
+  // The position across the line of sight from the chest outline: on by default, 0 turns it off.
+  CHECK(sgbm.silhouette_lateral_max_m == Approx(0.10));
+  CHECK(load("{silhouette_lateral_max_m: 0}").silhouette_lateral_max_m == 0.0);
+  try {
+    load("{silhouette_lateral_max_m: -0.1}");
+    FAIL("a negative silhouette_lateral_max_m was accepted");
+  } catch (const std::exception& e) {
+    CHECK(std::string(e.what()).find("silhouette_lateral_max_m") != std::string::npos);
+  }
 }
