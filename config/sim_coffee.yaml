@@ -33,7 +33,9 @@ components:
     parameters: {backend: sim}
   - name: cup_camera                       # sim/cup/image -> cup/image
     library: cup_camera
-    parameters: {backend: sim}
+    # On demand: images only while the errand needs to know about the cup (between errands, and
+    # from ordering until the cup is thanked for); the simulator then renders only those.
+    parameters: {backend: sim, on_demand: true}
   - name: stereo                           # sim/camera/stereo -> camera/stereo
     library: stereo_camera
     # On demand: pairs only while someone needs them (stand_in_line: every pair while it finds the

@@ -19,10 +19,12 @@
 // | speech/request | out | msg::SpeechRequest | event   | per utterance       | SAY / CANCEL                            |
 // | cup/command    | out | msg::CupCommand    | event   | before ordering     | TAKE_REFERENCE (the holder is empty)    |
 // | base/clear_bump | out | msg::VelocityCommand | event | after a bump, 1 Hz until cleared | v = omega = 0; panels released bump_release_s |
+// | camera/cup/demand | out | msg::CameraDemand | event | 1 Hz while needed, and on change | cup_camera_rate_hz between errands and from ordering to thanks; 0 otherwise |
 //
 // Parameters (docs/components/errand.md): places_file, approach_place, point_of_service_place,
 // default_return_place, xy_tolerance_m, yaw_tolerance_deg, max_v_mps, nav_retries, max_bumps,
-// bump_release_s, the timeouts (*_timeout_s), phrase, thanks_text, arrival_text, tick_rate_hz.
+// bump_release_s, the timeouts (*_timeout_s), phrase, thanks_text, arrival_text, tick_rate_hz,
+// cup_camera_rate_hz.
 // clang-format on
 #include <chrono>
 #include <cmath>
@@ -198,8 +200,13 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
       for (std::size_t i = 0; i < b.count(); ++i) any = any || b.pressed()[i] != 0;
       errand_->on_bumpers(any, ctx_->now());
     }));
+    cup_camera_rate_hz_ = p.get_in_range<double>(
+        "cup_camera_rate_hz", 5.0, 0.0, 100.0,
+        "cup camera images asked for (camera/cup/demand) while the errand needs them, Hz");
+    cup_demand_pub_ = ctx.publisher(topics::kCameraCupDemand);
     tick_ = ctx.timer(from_seconds(1.0 / tick_hz), [this] {
       errand_->tick(ctx_->now());
+      demand_cup_camera();
       // Once a second the status again, with a fresh stamp: readers can tell it is alive.
       if (++ticks_ % std::max(1, static_cast<int>(tick_hz_)) == 0)
         publish_status(errand_->status());
@@ -302,6 +309,21 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
     clear_bump_pub_.publish(c);
     ctx_->log().info("base/clear_bump sent: the panels have been released");
   }
+  // camera/cup/demand: while the errand needs the cup camera, once a second (each demand holds
+  // 2.5 s), and at once when the need begins or ends (rate 0 then, so that it stops at once).
+  void demand_cup_camera() {
+    const bool need = errand_->needs_cup_camera();
+    const auto now = ctx_->now();
+    if (need == cup_demanded_ && (!need || now - last_cup_demand_ < std::chrono::seconds(1))) return;
+    msg::CameraDemand d;
+    lineup::stamp(d.header(), now, cup_demand_seq_++, "cup_camera");
+    d.requester("errand");
+    d.rate_hz(static_cast<float>(need ? cup_camera_rate_hz_ : 0.0));
+    d.hold_s(need ? 2.5f : 0.0f);
+    cup_demand_pub_.publish(d);
+    cup_demanded_ = need;
+    last_cup_demand_ = now;
+  }
   void status(const le::Status& s) override {
     if (s.phase != last_logged_phase_ || s.detail != last_logged_detail_) {
       ctx_->log().info("order {}: {} {:.0f}% {}", s.order_id, le::to_string(s.phase),
@@ -331,6 +353,11 @@ class ErrandComponent final : public lineup::Component, public le::Outputs {
   lineup::Publisher<msg::SpeechRequest> speech_pub_;
   lineup::Publisher<msg::CupCommand> cup_cmd_pub_;
   lineup::Publisher<msg::VelocityCommand> clear_bump_pub_;
+  lineup::Publisher<msg::CameraDemand> cup_demand_pub_;
+  double cup_camera_rate_hz_ = 5.0;
+  bool cup_demanded_ = false;
+  lineup::Nanos last_cup_demand_{0};
+  std::uint64_t cup_demand_seq_ = 0;
   std::vector<lineup::Subscription> subs_;
   lineup::Timer tick_;
   double tick_hz_ = 5.0;

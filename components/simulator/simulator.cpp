@@ -16,6 +16,7 @@
 // | sim/camera/stereo | out | msg::StereoFrame    | sensor  | camera_rate_hz (5 Hz; 0 off) | rendered pair, loaned; stamp = time shown |
 // | sim/cup/image    | out | msg::MonoImage       | sensor  | cup_camera_rate_hz (5 Hz)    | cup-holder camera, lighting flicker |
 // | sim/camera/stereo/rate | in | msg::CameraDemand | state | the stereo driver on demand | render a pair at least 1 / rate_hz after the last (at most camera_rate_hz); 0 = none |
+// | sim/cup/rate     | in  | msg::CameraDemand    | state   | the cup camera driver on demand | the same for the cup-holder images (at most cup_camera_rate_hz) |
 // | sim/head/state   | in  | msg::PanTiltState    | state   | from the sim PanTilt backend | head pan/tilt for the cameras |
 // | sim/base/cmd     | in  | msg::VelocityCommand | command | from the sim base backend    | m/s, rad/s             |
 // | sim/speech/heard | in  | msg::SpeechRequest   | event   | from the sim speech backend  | what the attendant hears |
@@ -222,7 +223,22 @@ class Simulator final : public lineup::Component {
       trace_->record(*world_);
     }
     cup_image_every_ = cup_hz > 0.0 ? every(cup_hz) : 0;
-    if (cup_image_every_ > 0) cup_image_pub_ = ctx.publisher(topics::kSimCupImage);
+    cup_image_period_ = cup_image_every_;  // every image until a driver on demand asks for fewer
+    if (cup_image_every_ > 0) {
+      cup_image_pub_ = ctx.publisher(topics::kSimCupImage);
+      // As for the stereo pair: a driver on demand asks for fewer images (none while nobody
+      // needs them), an image at least 1 / rate_hz after the last one (at most cup_camera_rate_hz).
+      cup_rate_sub_ = ctx.subscribe(topics::kSimCupCameraRate, [this, step_s](const msg::CameraDemand& d) {
+        const double r = d.rate_hz();
+        if (!std::isfinite(r) || r < 0.0) {
+          ctx_->log().warn("sim/cup/rate: rate_hz {} ignored", r);
+          return;
+        }
+        cup_image_period_ = r <= 0.0 ? 0
+                                     : std::max<std::uint64_t>(cup_image_every_, static_cast<std::uint64_t>(
+                                                                                     std::ceil(1.0 / (r * step_s) - 1e-6)));
+      });
+    }
     if (camera_every_ > 0) {
       try {
         cam.validate();
@@ -319,6 +335,7 @@ class Simulator final : public lineup::Component {
                        pairs_rendered_, 100.0 * traced_share_sum_ / static_cast<double>(pairs_rendered_),
                        pairs_mostly_traced_);
     }
+    if (cup_image_every_ > 0) ctx_->log().info("{} cup-holder images rendered", cup_image_seq_);
     write_trace();
   }
   void on_cleanup() override {
@@ -326,6 +343,7 @@ class Simulator final : public lineup::Component {
     heard_sub_.reset();
     head_sub_.reset();
     rate_sub_.reset();
+    cup_rate_sub_.reset();
     render_.reset();
     scene_.reset();
     world_.reset();
@@ -543,7 +561,16 @@ class Simulator final : public lineup::Component {
     const bool cup = world_->cup_in_holder();
     if (all || tick_ % cup_every_ == 0 || cup != last_cup_) publish_cup(now, cup);
     last_cup_ = cup;
-    if (cup_image_every_ > 0 && (all || tick_ % cup_image_every_ == 0)) publish_cup_image(now, cup);
+    if (cup_image_period_ > 0 && (all || cup_image_tick())) {
+      last_cup_image_tick_ = tick_;
+      publish_cup_image(now, cup);
+    }
+  }
+  // A step at which a cup-holder image is made: cup_image_period_ steps after the last one
+  // (cup_image_every_ until the cup camera's sim backend asks for a rate: sim/cup/rate; 0 = none).
+  bool cup_image_tick() const {
+    if (cup_image_every_ == 0 || cup_image_period_ == 0) return false;
+    return last_cup_image_tick_ ? tick_ >= *last_cup_image_tick_ + cup_image_period_ : tick_ % cup_image_every_ == 0;
   }
 
   void publish_odometry(Nanos now) {
@@ -751,6 +778,9 @@ class Simulator final : public lineup::Component {
   lineup::Subscription head_sub_;
   // Cup-holder camera
   std::uint64_t cup_image_every_ = 0;  // steps per image; 0 = off
+  std::uint64_t cup_image_period_ = 0;  // steps between images (cup_image_every_, or the driver's rate); 0 = none
+  std::optional<std::uint64_t> last_cup_image_tick_;
+  lineup::Subscription cup_rate_sub_;
   std::uint64_t cup_image_seq_ = 0, cup_no_loan_ = 0;
   render::CupHolderCameraConfig cup_camera_;
   render::CupHolderRenderer cup_renderer_;  // the holder's shading kept between frames

@@ -21,11 +21,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <map>
 #include <memory>
 #include <string>
 
 #include <spdlog/spdlog.h>
+#include <lineup/core/camera_demand.hpp>
 #include <lineup/core/component.hpp>
 #include <lineup/core/header.hpp>
 #include <lineup/hal/registry.hpp>
@@ -63,71 +63,26 @@ class StereoCamera final : public lineup::Component {
     pub_ = ctx.publisher(lineup::topics::kCameraStereo);
     camera_->on_pair([this](const hal::StereoPairView& p) { publish(p); });
     if (on_demand_) {
-      demand_sub_ = ctx.subscribe(lineup::topics::kCameraStereoDemand,
-                                  [this](const msg::CameraDemand& d) { on_demand_sample(d); });
+      demand_.configure(ctx, lineup::topics::kCameraStereoDemand,
+                        [this](double rate_hz) { return camera_->set_rate_hz(rate_hz); });
     }
   }
   void on_activate() override {
     active_ = true;
-    if (on_demand_) {
-      apply_rate(0.0);  // nobody has asked yet
-      expiry_timer_ = ctx_->timer(std::chrono::milliseconds(200), [this] { update_rate(); });
-    }
+    demand_.activate();
   }
   void on_deactivate() override {
     active_ = false;
-    expiry_timer_.reset();
+    demand_.deactivate();
   }
   void on_cleanup() override {
-    demand_sub_.reset();
+    demand_.cleanup();
     camera_.reset();
   }
 
  private:
-  struct Demand {
-    double rate_hz = 0.0;
-    std::int64_t until_ns = 0;
-  };
-  void on_demand_sample(const msg::CameraDemand& d) {
-    const std::string who = d.requester().to_string();
-    if (who.empty() || !std::isfinite(d.rate_hz()) || d.rate_hz() < 0.0f || !std::isfinite(d.hold_s()) ||
-        d.hold_s() < 0.0f) {
-      if (bad_demands_++ == 0)
-        ctx_->log().warn("camera/stereo/demand: sample from '{}' dropped (rate_hz {}, hold_s {}); further ones counted",
-                         who, d.rate_hz(), d.hold_s());
-      return;
-    }
-    demands_[who] = {d.rate_hz(), static_cast<std::int64_t>(d.header().stamp_ns()) +
-                                      static_cast<std::int64_t>(static_cast<double>(d.hold_s()) * 1e9)};
-    update_rate();
-  }
-  // The highest live demand; expired ones are forgotten.
-  void update_rate() {
-    if (!active_) return;
-    const std::int64_t now = ctx_->now().count();
-    double rate = 0.0;
-    for (auto it = demands_.begin(); it != demands_.end();) {
-      if (it->second.until_ns < now) {
-        it = demands_.erase(it);
-      } else {
-        rate = std::max(rate, it->second.rate_hz);
-        ++it;
-      }
-    }
-    if (rate != rate_hz_) apply_rate(rate);
-  }
-  void apply_rate(double rate_hz) {
-    rate_hz_ = rate_hz;
-    device_rate_ = camera_->set_rate_hz(rate_hz);
-    ctx_->log().debug("camera/stereo on demand: {:.2f} Hz ({})", rate_hz, device_rate_ ? "device" : "dropping here");
-  }
   // On demand: is this pair wanted? (The device may deliver more than asked, or at its own rate.)
-  bool wanted(lineup::Nanos stamp) {
-    if (!on_demand_) return true;
-    if (rate_hz_ <= 0.0) return false;
-    const auto period_ns = static_cast<std::int64_t>(0.9e9 / rate_hz_);  // 10 %: capture jitter
-    return !have_published_ || (stamp - last_published_).count() >= period_ns;
-  }
+  bool wanted(lineup::Nanos stamp) const { return demand_.wanted(stamp); }
 
   void publish(const hal::StereoPairView& p) {
     if (!active_) return;
@@ -176,8 +131,7 @@ class StereoCamera final : public lineup::Component {
     loan.publish();
     last_stamp_ = p.capture_stamp;
     have_last_ = true;
-    last_published_ = p.capture_stamp;
-    have_published_ = true;
+    demand_.kept(p.capture_stamp);
   }
 
   lineup::Context* ctx_ = nullptr;
@@ -190,14 +144,8 @@ class StereoCamera final : public lineup::Component {
   std::uint64_t seq_ = 0, dropped_ = 0, no_loan_ = 0;
   // On demand.
   bool on_demand_ = false;
-  lineup::Subscription demand_sub_;
-  lineup::Timer expiry_timer_;
-  std::map<std::string, Demand> demands_;
-  double rate_hz_ = -1.0;
-  bool device_rate_ = false;
-  bool have_published_ = false;
-  lineup::Nanos last_published_{0};
-  std::uint64_t bad_demands_ = 0, not_needed_ = 0;
+  lineup::OnDemandRate demand_;
+  std::uint64_t not_needed_ = 0;
 };
 
 }  // namespace drivers

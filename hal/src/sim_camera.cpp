@@ -21,6 +21,16 @@ bool valid_geometry(std::uint32_t w, std::uint32_t h, std::uint32_t step, std::s
   return w > 0 && h > 0 && step >= w && static_cast<std::size_t>(step) * h <= capacity;
 }
 
+// A camera's rate request to the simulator (it renders only that many images per second).
+bool ask_rate(Context& ctx, Publisher<msg::CameraDemand>& pub, std::uint64_t& seq, const char* who, double rate_hz) {
+  msg::CameraDemand d;
+  lineup::stamp(d.header(), ctx.now(), seq++, who);
+  d.requester(who);
+  d.rate_hz(static_cast<float>(rate_hz));
+  d.hold_s(0.0f);
+  return pub.publish(d);
+}
+
 class SimStereoCamera final : public StereoCamera {
  public:
   explicit SimStereoCamera(Context& ctx) : ctx_(ctx) {
@@ -29,14 +39,7 @@ class SimStereoCamera final : public StereoCamera {
     rate_pub_ = ctx.publisher(topics::kSimCameraStereoRate);
   }
   // The simulator renders at this rate (capped by its camera_rate_hz); the last request holds.
-  bool set_rate_hz(double rate_hz) override {
-    msg::CameraDemand d;
-    lineup::stamp(d.header(), ctx_.now(), rate_seq_++, "stereo_left");
-    d.requester("stereo");
-    d.rate_hz(static_cast<float>(rate_hz));
-    d.hold_s(0.0f);
-    return rate_pub_.publish(d);
-  }
+  bool set_rate_hz(double rate_hz) override { return ask_rate(ctx_, rate_pub_, rate_seq_, "stereo", rate_hz); }
   StereoCalibration calibration() const override { return calibration_; }
   void on_pair(std::function<void(const StereoPairView&)> listener) override {
     listener_ = std::move(listener);
@@ -102,14 +105,18 @@ class SimStereoCamera final : public StereoCamera {
 // `sim` backend of the cup-holder camera: the simulator's rendered sim/cup/image. The simulated
 // camera has fixed exposure and gain; apply() records the settings and they are reported back.
 //
-// | topic         | dir | type           | QoS    | notes                                    |
-// |---------------|-----|----------------|--------|------------------------------------------|
-// | sim/cup/image | in  | msg::MonoImage | sensor | mono8, stamp = simulated capture time   |
+// | topic         | dir | type              | QoS    | notes                                    |
+// |---------------|-----|-------------------|--------|------------------------------------------|
+// | sim/cup/image | in  | msg::MonoImage    | sensor | mono8, stamp = simulated capture time   |
+// | sim/cup/rate  | out | msg::CameraDemand | state  | set_rate_hz: the images the simulator renders |
 class SimMonoCamera final : public Camera {
  public:
   explicit SimMonoCamera(Context& ctx) : ctx_(ctx) {
     sub_ = ctx.subscribe(topics::kSimCupImage, [this](const msg::MonoImage& m) { receive(m); });
+    rate_pub_ = ctx.publisher(topics::kSimCupCameraRate);
   }
+  // The simulator renders at this rate (capped by its cup_camera_rate_hz); the last request holds.
+  bool set_rate_hz(double rate_hz) override { return ask_rate(ctx_, rate_pub_, rate_seq_, "cup_camera", rate_hz); }
   CameraSettings settings() const override { return settings_; }
   void apply(const CameraSettings& settings) override { settings_ = settings; }
   std::optional<MonoFrame> latest() const override { return latest_; }
@@ -144,6 +151,8 @@ class SimMonoCamera final : public Camera {
   std::optional<MonoFrame> latest_;
   std::uint64_t rejected_ = 0;
   Subscription sub_;
+  Publisher<msg::CameraDemand> rate_pub_;
+  std::uint64_t rate_seq_ = 0;
   std::function<void(const MonoFrame&)> listener_;
 };
 

@@ -160,6 +160,8 @@ TEST_CASE("the whole of Table 2: goals, tasks, speech and drive selections in or
   Fixture f;
   REQUIRE(f.out.log == std::vector<std::string>{"drive NONE"});
   REQUIRE(f.out.last().phase == le::Phase::kIdle);
+  // The cup camera is needed between errands and from ordering to the thanks, not otherwise.
+  CHECK(f.errand.needs_cup_camera());
 
   std::vector<le::Phase> phases;
   auto note_phase = [&] {
@@ -175,6 +177,7 @@ TEST_CASE("the whole of Table 2: goals, tasks, speech and drive selections in or
   CHECK(f.out.nav.xy_tolerance_m == Approx(0.3));
   const auto first_goal = f.out.nav.goal_id;
   CHECK(first_goal != 0);
+  CHECK_FALSE(f.errand.needs_cup_camera());
 
   f.advance(1s);
   f.nav(le::NavState::kAccepted);
@@ -197,6 +200,7 @@ TEST_CASE("the whole of Table 2: goals, tasks, speech and drive selections in or
   f.line(le::LineState::kInLine, 3);
   note_phase();
   CHECK(f.out.last().people_ahead == 3);
+  CHECK_FALSE(f.errand.needs_cup_camera());
   const double p_in_line = f.out.last().progress;
   f.advance(30s);
   f.line(le::LineState::kInLine, 1);
@@ -209,14 +213,17 @@ TEST_CASE("the whole of Table 2: goals, tasks, speech and drive selections in or
   f.speech(le::SpeechState::kQueued);
   f.speech(le::SpeechState::kStarted);
   CHECK(f.out.last().phase == le::Phase::kOrdering);  // waits for the end of the utterance
+  CHECK(f.errand.needs_cup_camera());
   f.advance(3s);
   f.speech(le::SpeechState::kFinished);
   note_phase();
   f.advance(20s);
   f.cup(false);
   CHECK(f.out.last().phase == le::Phase::kWaitingForCup);
+  CHECK(f.errand.needs_cup_camera());
   f.cup(true);
   CHECK(f.out.speech.text == "Thank you! Please put it on my tab.");
+  CHECK(f.errand.needs_cup_camera());
   f.speech(le::SpeechState::kFinished);
   CHECK(f.out.line_req.action == le::LineRequest::Action::kLeave);
   note_phase();
@@ -224,6 +231,7 @@ TEST_CASE("the whole of Table 2: goals, tasks, speech and drive selections in or
   CHECK(f.out.nav.target.x_m == Approx(17.75));  // the default return pose (no nav/pose heard)
   CHECK(f.out.nav.goal_id != first_goal);
   f.nav(le::NavState::kActive, 20.0);
+  CHECK_FALSE(f.errand.needs_cup_camera());
   f.advance(60s);
   f.nav(le::NavState::kSucceeded, 0.0);
   CHECK(f.out.speech.text == "I am back with your coffee.");
@@ -234,6 +242,7 @@ TEST_CASE("the whole of Table 2: goals, tasks, speech and drive selections in or
   CHECK(f.out.last().progress == Approx(1.0));
   CHECK(f.out.last().detail == "delivered");
   CHECK_FALSE(f.errand.busy());
+  CHECK(f.errand.needs_cup_camera());
 
   const std::vector<std::string> expected = {"drive NONE",
                                              "drive NAVIGATOR",

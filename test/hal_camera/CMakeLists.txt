@@ -27,7 +27,7 @@ set_tests_properties(lineup_camera_replay_tests PROPERTIES TIMEOUT 60)
 # The stereo camera on demand with the simulator's camera in a host (domain 207).
 lineup_catch_test(lineup_camera_demand_tests 207 camera_demand_test.cpp)
 target_include_directories(lineup_camera_demand_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_dependencies(lineup_camera_demand_tests lineup_component_simulator lineup_component_stereo_camera)
+add_dependencies(lineup_camera_demand_tests lineup_component_simulator lineup_component_stereo_camera lineup_component_cup_camera)
 set_tests_properties(lineup_camera_demand_tests PROPERTIES TIMEOUT 90)
 
 # Seeded random inputs for the camera and speech file loaders (no DDS, domain 206).

@@ -52,6 +52,9 @@ inline constexpr Topic<msg::CameraDemand> kCameraStereoDemand{"camera/stereo/dem
 
 // Cup holder: the camera's images (components/cup_camera) and what cup_detector makes of them.
 inline constexpr Topic<msg::MonoImage> kCupImage{"cup/image", QosPreset::kSensor};
+// What the cup camera's consumers ask of it when it streams on demand (the errand, while it
+// needs to know about the cup).
+inline constexpr Topic<msg::CameraDemand> kCameraCupDemand{"camera/cup/demand", QosPreset::kEvent};
 inline constexpr Topic<msg::CupState> kCupState{"cup/state", QosPreset::kState};
 
 // People detection (components/people_detector): everyone in view, in the robot frame ("base").
@@ -98,6 +101,8 @@ inline constexpr Topic<msg::MonoImage> kSimCupImage{"sim/cup/image", QosPreset::
 inline constexpr Topic<msg::StereoFrame> kSimCameraStereo{"sim/camera/stereo", QosPreset::kSensor};
 // The rate the sim backend of the stereo driver wants rendered (0 = none; absent: camera_rate_hz).
 inline constexpr Topic<msg::CameraDemand> kSimCameraStereoRate{"sim/camera/stereo/rate", QosPreset::kState};
+// The cup camera's sim backend asks the simulator for this many cup-holder images per second.
+inline constexpr Topic<msg::CameraDemand> kSimCupCameraRate{"sim/cup/rate", QosPreset::kState};
 // Ground truth: for evaluation and tools ONLY. No behaviour component may subscribe to it.
 inline constexpr Topic<msg::GroundTruth> kSimGroundTruth{"sim/ground_truth", QosPreset::kSensor};
 

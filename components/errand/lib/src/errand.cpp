@@ -200,6 +200,10 @@ bool Errand::busy() const {
   return step_ != Step::kIdle && step_ != Step::kDone && step_ != Step::kFailed;
 }
 
+bool Errand::needs_cup_camera() const {
+  return !busy() || step_ == Step::kOrdering || step_ == Step::kWaitingForCup || step_ == Step::kThanking;
+}
+
 std::uint32_t Errand::next_id() {
   if (++ids_ == 0) ids_ = 1;
   return ids_;

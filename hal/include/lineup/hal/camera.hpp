@@ -38,6 +38,9 @@ class LINEUP_HAL_EXPORT Camera {
   virtual void apply(const CameraSettings& settings) = 0;
   virtual std::optional<MonoFrame> latest() const = 0;
   virtual void on_frame(std::function<void(const MonoFrame&)> listener) = 0;
+  // Asks the device for about rate_hz frames per second (0: none for now). False when it cannot
+  // change its rate (the driver then drops the frames it does not need).
+  virtual bool set_rate_hz(double /*rate_hz*/) { return false; }
 };
 
 // Pinhole calibration of a rectified pair: both cameras share the intrinsics, the right optical

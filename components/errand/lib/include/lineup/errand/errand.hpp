@@ -246,6 +246,10 @@ class Errand {
   const Status& status() const { return status_; }
   Step step() const { return step_; }
   bool busy() const;
+  // Whether the errand needs to know about the cup holder now: between errands (an order is
+  // refused while the holder is not empty) and from ordering until the cup has been thanked for.
+  // The component asks the cup camera for images then (camera/cup/demand), none otherwise.
+  bool needs_cup_camera() const;
 
  private:
   enum class Pending : std::uint8_t { kNone, kNav, kLine };
