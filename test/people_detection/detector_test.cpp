@@ -715,47 +715,68 @@ TEST_CASE("front and back of a deep chest seen at an angle", "[people_detection]
   CHECK(right_default > right_equal);
 }
 
+// The error across the line of sight of one person in a rendered scene, from the default
+// detector and, on the same frame, from the Hough centre alone (silhouette_lateral_max_m 0);
+// NaN where the person was not found.
+class AcrossLineOfSight {
+ public:
+  AcrossLineOfSight() {
+    pd::DetectorConfig c;
+    c.silhouette_lateral_max_m = 0.0;
+    hough_ = pd::PeopleDetector(c);
+  }
+  void measure(const std::vector<Person>& people, const Person& who, std::uint64_t seed) {
+    const auto res = fx_.run(people, seed);
+    check_finite(res);
+    const Truth t = truth_of(who, fx_.frame);
+    silhouette.push_back(error_m(match(res, t), t));
+    hough.push_back(error_m(match(fx_.detect_frame(hough_), t), t));
+  }
+  // Views where the default is worse than the Hough centre by more than 1 cm (printing each).
+  int worse(const char* what) const {
+    int n = 0;
+    for (std::size_t i = 0; i < silhouette.size(); ++i) {
+      n += silhouette[i] > hough[i] + 0.01;
+      std::printf("[detect] %s, case %zu: across the line of sight %.2f cm (Hough centre %.2f cm)\n", what, i,
+                  100 * silhouette[i], 100 * hough[i]);
+    }
+    return n;
+  }
+  std::vector<double> silhouette, hough;
+
+ private:
+  static double error_m(const pd::Detection* d, const Truth& t) {
+    if (d == nullptr) return std::numeric_limits<double>::quiet_NaN();
+    return std::abs((d->x_m - t.x_m) * t.z_m - (d->z_m - t.z_m) * t.x_m) / std::hypot(t.x_m, t.z_m);
+  }
+  Fixture fx_;
+  pd::PeopleDetector hough_{pd::DetectorConfig{}};
+};
+
 // Across the line of sight the Hough centre of the fixed ellipse is pulled by bodies wider,
 // deeper or shallower than it, most in diagonal views (accuracy bench, check grid: stout bodies
 // turned 45 degrees 5-6 cm off). The chest silhouette's bearing, corrected for perspective, is
 // size-free (check grid: median horizontal error 2.17 cm with the Hough centre, 0.75 cm now).
 TEST_CASE("position across the line of sight from the chest silhouette, for slim and stout bodies",
           "[people_detection]") {
-  pd::DetectorConfig hough_only;
-  hough_only.silhouette_lateral_max_m = 0.0;
-  std::vector<double> err_default, err_hough;
-  for (int variant = 0; variant < 2; ++variant) {
-    Fixture fx;
-    if (variant == 1) fx.detector = pd::PeopleDetector(hough_only);
-    std::uint32_t seed = 70;
-    for (const auto& [shoulders_m, chest_depth_m] : {std::pair{0.38, 0.20}, std::pair{0.50, 0.32}}) {
-      for (double dist : {1.5, 2.5, 3.5}) {
-        for (double view_deg : {0.0, 45.0, -45.0, 90.0, 135.0, -135.0}) {  // 0: faces the camera
-          Person p = lr::test::person(1, dist, 0.2, kPi + view_deg * kPi / 180.0, seed++);
-          p.body.shoulder_width_m = shoulders_m;
-          p.body.chest_depth_m = chest_depth_m;
-          const auto res = fx.run({p}, seed);
-          check_finite(res);
-          const Truth t = truth_of(p, fx.frame);
-          const pd::Detection* d = match(res, t);
-          REQUIRE(d != nullptr);
-          const double r = std::hypot(t.x_m, t.z_m);
-          const double across = std::abs((d->x_m - t.x_m) * t.z_m - (d->z_m - t.z_m) * t.x_m) / r;
-          (variant == 0 ? err_default : err_hough).push_back(across);
-        }
+  AcrossLineOfSight a;
+  std::uint32_t seed = 70;
+  for (const auto& [shoulders_m, chest_depth_m] : {std::pair{0.38, 0.20}, std::pair{0.50, 0.32}}) {
+    for (double dist : {1.5, 2.5, 3.5}) {
+      for (double view_deg : {0.0, 45.0, -45.0, 90.0, 135.0, -135.0}) {  // 0: faces the camera
+        Person p = lr::test::person(1, dist, 0.2, kPi + view_deg * kPi / 180.0, seed++);
+        p.body.shoulder_width_m = shoulders_m;
+        p.body.chest_depth_m = chest_depth_m;
+        a.measure({p}, p, seed);
       }
     }
   }
-  int worse = 0;  // views where the silhouette made it worse by more than 1 cm
-  for (std::size_t i = 0; i < err_default.size(); ++i) {
-    worse += err_default[i] > err_hough[i] + 0.01;
-    std::printf("[detect] across the line of sight, view %zu: %.2f cm (Hough centre %.2f cm)\n", i,
-                100 * err_default[i], 100 * err_hough[i]);
-  }
+  for (const double e : a.silhouette) REQUIRE(std::isfinite(e));  // every one found
+  const int worse = a.worse("slim and stout");
   std::printf("[detect] across the line of sight, %zu views: median %.2f cm (Hough centre %.2f cm), %d worse\n",
-              err_default.size(), 100 * median(err_default), 100 * median(err_hough), worse);
-  CHECK(median(err_default) <= 0.012);
-  CHECK(median(err_default) < 0.6 * median(err_hough));
+              a.silhouette.size(), 100 * median(a.silhouette), 100 * median(a.hough), worse);
+  CHECK(median(a.silhouette) <= 0.012);
+  CHECK(median(a.silhouette) < 0.6 * median(a.hough));
   CHECK(worse == 0);
 }
 
@@ -764,46 +785,23 @@ TEST_CASE("position across the line of sight from the chest silhouette, for slim
 // image's side cuts it.
 TEST_CASE("position across the line of sight of a person partly hidden or cut by the image's side",
           "[people_detection]") {
-  pd::DetectorConfig hough_only;
-  hough_only.silhouette_lateral_max_m = 0.0;
-  std::vector<double> err_default, err_hough;
-  for (int variant = 0; variant < 2; ++variant) {
-    Fixture fx;
-    if (variant == 1) fx.detector = pd::PeopleDetector(hough_only);
-    std::uint32_t seed = 90;
-    auto measure = [&](const std::vector<Person>& people, const Person& who) {
-      const auto res = fx.run(people, seed++);
-      check_finite(res);
-      const Truth t = truth_of(who, fx.frame);
-      const pd::Detection* d = match(res, t);
-      const double r = std::hypot(t.x_m, t.z_m);
-      (variant == 0 ? err_default : err_hough)
-          .push_back(d == nullptr ? std::numeric_limits<double>::quiet_NaN()  // not found
-                                  : std::abs((d->x_m - t.x_m) * t.z_m - (d->z_m - t.z_m) * t.x_m) / r);
-    };
-    for (double dist : {2.6, 3.0}) {
-      for (double offset : {0.35, 0.4, 0.45, 0.5, 0.55, -0.35, -0.4, -0.45, -0.5, -0.55}) {
-        const Person front = lr::test::person(1, 1.8, 0.0, kPi, seed++);
-        const Person hidden = lr::test::person(2, dist, offset, kPi - 0.5, seed++);
-        measure({front, hidden}, hidden);
-      }
-    }
-    // Partly out of the image at 2 m (the image's side is 1.27 m off its axis there).
-    for (double lateral : {0.95, 1.0, 1.05, 1.1, -0.95, -1.0, -1.05, -1.1}) {
-      const Person p = lr::test::person(1, 2.0, lateral, kPi, seed++);
-      measure({p}, p);
+  AcrossLineOfSight a;
+  std::uint32_t seed = 90;
+  for (double dist : {2.6, 3.0}) {
+    for (double offset : {0.35, 0.4, 0.45, 0.5, 0.55, -0.35, -0.4, -0.45, -0.5, -0.55}) {
+      const Person front = lr::test::person(1, 1.8, 0.0, kPi, seed++);
+      const Person hidden = lr::test::person(2, dist, offset, kPi - 0.5, seed++);
+      a.measure({front, hidden}, hidden, seed++);
     }
   }
-  REQUIRE(err_default.size() == err_hough.size());
-  int worse = 0, found = 0;
-  for (std::size_t i = 0; i < err_default.size(); ++i) {
-    found += std::isfinite(err_default[i]);
-    worse += err_default[i] > err_hough[i] + 0.01;
-    std::printf("[detect] hidden or cut, case %zu: across the line of sight %.2f cm (Hough centre %.2f cm)\n", i,
-                100 * err_default[i], 100 * err_hough[i]);
+  // Partly out of the image at 2 m (the image's side is 1.27 m off its axis there).
+  for (double lateral : {0.95, 1.0, 1.05, 1.1, -0.95, -1.0, -1.05, -1.1}) {
+    const Person p = lr::test::person(1, 2.0, lateral, kPi, seed++);
+    a.measure({p}, p, seed++);
   }
+  const auto found = std::count_if(a.silhouette.begin(), a.silhouette.end(), [](double e) { return std::isfinite(e); });
   CHECK(found >= 8);
-  CHECK(worse == 0);
+  CHECK(a.worse("hidden or cut") == 0);
 }
 
 // Every cluster the person checks turn down is reported with the first check it failed and the
