@@ -145,6 +145,15 @@ class RenderWorker {
   std::thread thread_;  // last: starts when everything above exists
 };
 
+// Steps between images for a driver's asked rate: at least 1 / rate_hz (never fewer steps than
+// `every`, the camera's own rate); 0 (none) for rate 0.
+namespace {
+std::uint64_t period_steps(double rate_hz, std::uint64_t every, double step_s) {
+  if (rate_hz <= 0.0) return 0;
+  return std::max<std::uint64_t>(every, static_cast<std::uint64_t>(std::ceil(1.0 / (rate_hz * step_s) - 1e-6)));
+}
+}  // namespace
+
 class Simulator final : public lineup::Component {
  public:
   void on_configure(lineup::Context& ctx) override {
@@ -234,9 +243,7 @@ class Simulator final : public lineup::Component {
           ctx_->log().warn("sim/cup/rate: rate_hz {} ignored", r);
           return;
         }
-        cup_image_period_ = r <= 0.0 ? 0
-                                     : std::max<std::uint64_t>(cup_image_every_, static_cast<std::uint64_t>(
-                                                                                     std::ceil(1.0 / (r * step_s) - 1e-6)));
+        cup_image_period_ = period_steps(r, cup_image_every_, step_s);
       });
     }
     if (camera_every_ > 0) {
@@ -262,8 +269,7 @@ class Simulator final : public lineup::Component {
           ctx_->log().warn("sim/camera/stereo/rate: rate_hz {} ignored", r);
           return;
         }
-        camera_period_ =
-            r <= 0.0 ? 0 : std::max<std::uint64_t>(camera_every_, static_cast<std::uint64_t>(std::ceil(1.0 / (r * step_s) - 1e-6)));
+        camera_period_ = period_steps(r, camera_every_, step_s);
         if (camera_period_ != before)
           ctx_->log().debug("stereo pairs: {}", camera_period_ == 0 ? std::string("none asked for")
                                                                      : fmt::format("{:.2f} Hz", 1.0 / (static_cast<double>(camera_period_) * step_s)));

@@ -325,26 +325,6 @@ struct LineFit {
   double dir_x = 1.0, dir_z = 0.0;  // unit
   double mean_x = 0.0, mean_z = 0.0;
 };
-// Seen in perspective, the bisector of the two lines of sight that graze a body symmetric about
-// its centre misses that centre: toward the nearer of its sides (1.6 cm at 2 m for this file's
-// default chest ellipse turned 45 degrees). For an ellipse (centre cx, cz in the level frame,
-// semi-axes a, b, major axis at angle_rad from +x towards +z): the bisector's bearing less the
-// centre's, rad; none when the camera lies inside it.
-std::optional<double> tangent_bisector_bias(double cx, double cz, double a, double b, double angle_rad) {
-  const double ca = std::cos(angle_rad), sa = std::sin(angle_rad);
-  // The camera, from the centre, in the ellipse's axes scaled to a unit circle.
-  const double pu = (-cx * ca - cz * sa) / a, pv = (cx * sa - cz * ca) / b;
-  const double r = std::hypot(pu, pv);
-  if (!(r > 1.0)) return std::nullopt;
-  const double base = std::atan2(pv, pu), half = std::acos(1.0 / r);
-  double sum = 0.0;
-  for (const double t : {base + half, base - half}) {
-    const double u = a * std::cos(t), v = b * std::sin(t);
-    sum += std::atan2(cx + u * ca - v * sa, cz + u * sa + v * ca);
-  }
-  return 0.5 * sum - std::atan2(cx, cz);
-}
-
 LineFit fit_line(const std::vector<WPoint>& pts) {
   LineFit fit;
   double sw = 0.0, mx = 0.0, mz = 0.0;
@@ -373,6 +353,26 @@ LineFit fit_line(const std::vector<WPoint>& pts) {
   fit.mean_x = mx;
   fit.mean_z = mz;
   return fit;
+}
+
+// Seen in perspective, the bisector of the two lines of sight that graze a body symmetric about
+// its centre misses that centre: toward the nearer of its sides (1.6 cm at 2 m for this file's
+// default chest ellipse turned 45 degrees). For an ellipse (centre cx, cz in the level frame,
+// semi-axes a, b, major axis at angle_rad from +x towards +z): the bisector's bearing less the
+// centre's, rad; none when the camera lies inside it.
+std::optional<double> tangent_bisector_bias(double cx, double cz, double a, double b, double angle_rad) {
+  const double ca = std::cos(angle_rad), sa = std::sin(angle_rad);
+  // The camera, from the centre, in the ellipse's axes scaled to a unit circle.
+  const double pu = (-cx * ca - cz * sa) / a, pv = (cx * sa - cz * ca) / b;
+  const double r = std::hypot(pu, pv);
+  if (!(r > 1.0)) return std::nullopt;
+  const double base = std::atan2(pv, pu), half = std::acos(1.0 / r);
+  double sum = 0.0;
+  for (const double t : {base + half, base - half}) {
+    const double u = a * std::cos(t), v = b * std::sin(t);
+    sum += std::atan2(cx + u * ca - v * sa, cz + u * sa + v * ca);
+  }
+  return 0.5 * sum - std::atan2(cx, cz);
 }
 
 // Union-find over cell indices.
