@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -50,14 +51,28 @@ struct Rig {
   int frames = 0;
   std::function<RangePoints(const Rig&)> ranges;  // optional
   std::function<std::vector<SeenPerson>(const Rig&)> phantoms;  // optional: false detections added
+  // Optional localisation error: the pose the behaviour is given is off the true one by a random
+  // offset (sigma per axis, m; a tenth of it in rad), drawn anew at each laser update (10 Hz).
+  double pose_sigma_m = 0.0;
+  Pose2 pose_error{0.0, 0.0, 0.0};
+  std::mt19937_64 pose_rng{11};
 
   Rig(BehaviorConfig cfg, Pose2 start, FakeDetectorConfig det = exact_detector())
       : b(cfg), robot(start), detector(det, 7) {}
 
+  // Where the behaviour believes the robot is.
+  Pose2 believed() const {
+    return {robot.x_m + pose_error.x_m, robot.y_m + pose_error.y_m, wrap_angle(robot.theta_rad + pose_error.theta_rad)};
+  }
+
   void tick(double dt = 0.05) {
     const bool moving = std::abs(pan - pan_cmd) > 1e-3;
+    if (pose_sigma_m > 0.0 && frames % 2 == 0) {
+      std::normal_distribution<double> n(0.0, pose_sigma_m);
+      pose_error = {n(pose_rng), n(pose_rng), 0.1 * n(pose_rng)};
+    }
     if (ranges) b.on_ranges(ranges(*this));
-    const Command c = b.step(t, robot, pan, moving);
+    const Command c = b.step(t, believed(), pan, moving);
     if (c.head_pan_rad) pan_cmd = *c.head_pan_rad;
     if (c.say) said.push_back(*c.say);
     const double v = c.drive ? c.v_mps : 0.0, w = c.drive ? c.omega_radps : 0.0;
@@ -79,7 +94,7 @@ struct Rig {
         const auto more = phantoms(*this);
         seen.insert(seen.end(), more.begin(), more.end());
       }
-      b.on_people(t, robot, pan, seen);
+      b.on_people(t, believed(), pan, seen);
     }
   }
   bool run_until(const std::function<bool()>& pred, double max_s) {
@@ -507,6 +522,41 @@ TEST_CASE("behaviour: blocked short of the spot, inside the band: in line from t
     CHECK(d <= band.farthest_m + 0.05);
     CHECK(std::abs(wrap_angle(heading(position(rig.robot), last) - rig.robot.theta_rad)) < 0.3);
     CHECK(rig.said.empty());
+  }
+}
+
+// Seed 13331 of the trials: blocked short of the spot by someone too near for the camera, the robot
+// stood still for 240 s and none of the blocked rules fired. Its pose jittered with the
+// localisation, and 0.13 m from the spot a few centimetres turn the bearing to it by a lot: the
+// block came and went (turning in place is not being blocked), and each moment unblocked
+// restarted the blocked timer. Blocked is now a want of progress: the timer restarts only once
+// the robot has moved, or has driven unblocked for a while.
+TEST_CASE("behaviour: blocked short of the spot with the pose jittering: the blocked rules still fire",
+          "[behavior][bystander]") {
+  // The geometry of "blocked short of the spot, inside the band" above; the time it takes with an
+  // exact pose is the yardstick.
+  double exact_s = 0.0;
+  for (const double sigma_m : {0.0, 0.01, 0.02, 0.03}) {
+    INFO("pose sigma " << sigma_m << " m");
+    Rig rig(mode(false), {0.0, -1.5, kPi / 2});
+    rig.pose_sigma_m = sigma_m;
+    rig.people = {{{0.0, 0.0, 0.0}, 1}, {{-0.83, 0.0, 0.0}, 2}, {{-1.48, 0.0, 0.0}, 3}};
+    // Beside the spot, on the line's far side, facing across it: the spot is on their body.
+    const TruePerson bystander{{-2.03, 0.55, -2.0}, 9};
+    rig.people.push_back(bystander);
+    rig.ranges = [](const Rig& r) { return legs_all_round(r.robot, r.people); };
+    rig.b.start(kPos, 0.0);
+    const WayIn w = run_into_line(rig, bystander.pose, 200.0);
+    INFO(rig.b.detail() << " at " << rig.t << " s");
+    CHECK(w.nearest_m > kContactM);
+    const Spacing band = chain_spacing(rig.b.personal_space(), rig.people[2].pose, rig.robot);
+    const double d = norm(position(rig.robot) - position(rig.people[2].pose));
+    CHECK(d >= band.closest_m - 0.05);
+    CHECK(d <= band.farthest_m + 0.1);
+    // In line as soon as with an exact pose, give or take a few seconds (before the fix: 25 s
+    // later with 2 and 3 cm).
+    if (sigma_m == 0.0) exact_s = rig.t;
+    CHECK(rig.t < exact_s + 5.0);
   }
 }
 

@@ -36,6 +36,11 @@ constexpr double kPhantomHalfWidthM = 0.15;  // a near body hides a person this 
 constexpr double kPhantomBeyondM = 0.3;      // ... who stands at least this much further
 constexpr double kLegSpreadM = 0.1;          // a leg stands this far to the side of the body's centre
 constexpr double kInBandMarginM = 0.1;  // blocked short of the spot: in line when this far inside the band
+// Blocked is a want of progress: the blocked timer restarts only once the robot has moved this far
+// from where the block began, or has gone this long without being blocked (seed 13331: with the
+// pose jittering 0.13 m from the spot, the block came and went, and the timer never ran 1 s).
+constexpr double kBlockedProgressM = 0.08;
+constexpr double kUnblockedS = 1.0;
 // In line this near the point of service: at the head. Someone in front would stand 0.64 m or
 // more from the robot's centre (bodies touching), 0.39 m or more beyond the point of service: in
 // the counter, whose face lies 0.5 m beyond it.
@@ -1191,9 +1196,16 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
   if (d.drive && blocked_ && !cfg_.paper_mode) d.head_pan_rad = 0.0;
   if (d.drive) {
     if (blocked_) {
-      if (!blocked_since_s_) blocked_since_s_ = now_s;
-    } else {
-      blocked_since_s_.reset();
+      if (!blocked_since_s_) {
+        blocked_since_s_ = now_s;
+        blocked_from_M_ = position(X_MR);
+      }
+      unblocked_since_s_.reset();
+    } else if (blocked_since_s_) {
+      if (!unblocked_since_s_) unblocked_since_s_ = now_s;
+      if (norm(position(X_MR) - blocked_from_M_) >= kBlockedProgressM || now_s - *unblocked_since_s_ >= kUnblockedS) {
+        blocked_since_s_.reset();
+      }
     }
     // Beyond the paper: blocked short of the spot, yet already standing where the one in front
     // leaves room (inside their band, behind them): in line from here, as a person would. Else a
@@ -1313,9 +1325,11 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         // the same place, seed 10432 stacked six and stood for good).
         drop_waypoints_round(blocker_M);
         waypoints_.insert(waypoints_.begin(), round.begin(), round.end());
+        detail_ = "someone not in line blocks the way: going round them";
         return d;
       }
       waypoints_.insert(waypoints_.begin(), side_step(X_MR));
+      detail_ = "the way is blocked: stepping round what blocks it";
       return d;
     }
     if (blocked_since_s_ && now_s - *blocked_since_s_ > 3.0 && state_ == State::kJoining) {
