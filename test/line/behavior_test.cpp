@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -558,6 +559,42 @@ TEST_CASE("behaviour: blocked short of the spot with the pose jittering: the blo
     if (sigma_m == 0.0) exact_s = rig.t;
     CHECK(rig.t < exact_s + 5.0);
   }
+}
+
+// The other side of that rule: blocked for a moment, then free to drive on, the robot does not act
+// on the block (back off, step round, look again) in the second or so before it has moved far
+// enough for the timer to restart.
+TEST_CASE("behaviour: blocked for a moment, then free: drives on without acting on the block",
+          "[behavior]") {
+  Rig rig(mode(false), {-4.0, -3.0, 0.0});
+  rig.b.start(kPos, 0.0);
+  // Something unseen (legs, laser only) stands 0.55 m ahead of the robot from 3 s to 3.8 s.
+  std::optional<TruePerson> in_way;
+  rig.ranges = [&in_way](const Rig& r) {
+    if (r.t >= 3.0 && r.t < 3.8) {
+      if (!in_way) in_way = TruePerson{{r.robot.x_m + 0.55 * std::cos(r.robot.theta_rad),
+                                        r.robot.y_m + 0.55 * std::sin(r.robot.theta_rad), r.robot.theta_rad + kPi},
+                                       99};
+      return legs_in_front(r.robot, {*in_way});
+    }
+    RangePoints none;
+    none.laser_valid = none.sonar_valid = true;
+    return none;
+  };
+  bool was_blocked = false, acted = false;
+  rig.run_until(
+      [&] {
+        was_blocked = was_blocked || rig.b.plan_summary().find("blocked") != std::string::npos;
+        const std::string& d = rig.b.detail();
+        acted = acted || d.find("backing off") != std::string::npos || d.find("blocked") != std::string::npos ||
+                d.find("stepping round") != std::string::npos;
+        return rig.t > 8.0;
+      },
+      10.0);
+  CHECK(was_blocked);  // the test stopped the robot
+  INFO(rig.b.detail());
+  CHECK_FALSE(acted);
+  CHECK(rig.b.state() == State::kApproaching);
 }
 
 // Seed 10405: a bystander 1.6 m beside the line's last person, on the robot's side, right on its

@@ -37,7 +37,7 @@ constexpr double kPhantomBeyondM = 0.3;      // ... who stands at least this muc
 constexpr double kLegSpreadM = 0.1;          // a leg stands this far to the side of the body's centre
 constexpr double kInBandMarginM = 0.1;  // blocked short of the spot: in line when this far inside the band
 // Blocked is a want of progress: the blocked timer restarts only once the robot has moved this far
-// from where the block began, or has gone this long without being blocked (seed 13331: with the
+// from where the block began, or has driven this long without being blocked (seed 13331: with the
 // pose jittering 0.13 m from the spot, the block came and went, and the timer never ran 1 s).
 constexpr double kBlockedProgressM = 0.08;
 constexpr double kUnblockedS = 1.0;
@@ -1201,12 +1201,16 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
         blocked_from_M_ = position(X_MR);
       }
       unblocked_since_s_.reset();
-    } else if (blocked_since_s_) {
+    } else if (blocked_since_s_ && d.v_mps > 0.0) {
+      // Driving on (turning in place toward the target is neither blocked nor progress).
       if (!unblocked_since_s_) unblocked_since_s_ = now_s;
       if (norm(position(X_MR) - blocked_from_M_) >= kBlockedProgressM || now_s - *unblocked_since_s_ >= kUnblockedS) {
         blocked_since_s_.reset();
       }
     }
+    // How long the robot has been blocked, counted only while it is stopped by an obstacle now:
+    // once it drives on freely, nothing below fires before the timer restarts.
+    const double blocked_s = blocked_ && blocked_since_s_ ? now_s - *blocked_since_s_ : 0.0;
     // Beyond the paper: blocked short of the spot, yet already standing where the one in front
     // leaves room (inside their band, behind them): in line from here, as a person would. Else a
     // spot that lies on a bystander's body is driven at for good, round them and back (seeds
@@ -1214,7 +1218,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     // It turns to face them first: in line, the one in front is whoever is ahead of the robot
     // (facing the bystander who blocked it, it took them for the one in front, asked them, and
     // went round the line's last person).
-    if (!cfg_.paper_mode && blocked_since_s_ && now_s - *blocked_since_s_ > 1.0 && state_ == State::kJoining &&
+    if (!cfg_.paper_mode && blocked_s > 1.0 && state_ == State::kJoining &&
         committed_ && !detour && in_band_behind_last(X_MR)) {
       blocked_since_s_.reset();
       const Vec2 l = position(view_.members.back().pose);
@@ -1224,7 +1228,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
       detail_ = "blocked short of the spot, inside the band behind the last: in line from here";
       return d;
     }
-    if (!cfg_.paper_mode && blocked_since_s_ && now_s - *blocked_since_s_ > 1.0 && !blocker_track(X_MR) &&
+    if (!cfg_.paper_mode && blocked_s > 1.0 && !blocker_track(X_MR) &&
         (state_ == State::kApproaching || state_ == State::kSearching || state_ == State::kJoining) &&
         !same_spot(backoff_goal_, position(target))) {
       backoff_goal_ = position(target);
@@ -1241,8 +1245,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     // could be gone round (no person tracked there; the backing off to look was spent on this
     // waypoint): the waypoint is given up and the robot drives on to what follows it (seeds 11032,
     // 11232: blocked on the first waypoint round a bystander, it stood there for good).
-    if (!cfg_.paper_mode && detour && !person_blocks && blocked_since_s_ &&
-        now_s - *blocked_since_s_ > kGiveUpWaypointS &&
+    if (!cfg_.paper_mode && detour && !person_blocks && blocked_s > kGiveUpWaypointS &&
         (state_ == State::kSearching || state_ == State::kApproaching)) {
       blocked_since_s_.reset();
       given_up_M_.push_back(position(waypoints_.front()));
@@ -1256,7 +1259,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
     const bool paper_step_round = cfg_.paper_mode && state_ == State::kJoining &&
                                   !same_spot(blocked_goal_, position(goal_));
     // A bystander is gone round on the way to a waypoint too (the one beside the spot: seed 9105).
-    if (blocked_since_s_ && now_s - *blocked_since_s_ > 2.0 &&
+    if (blocked_s > 2.0 &&
         (!detour || (person_blocks && waypoints_.size() < 6)) &&
         (state_ == State::kApproaching || state_ == State::kSearching || bystander_blocks ||
          paper_step_round)) {
@@ -1332,7 +1335,7 @@ Command Behavior::step(double now_s, const Pose2& X_MR, double head_pan_rad, boo
       detail_ = "the way is blocked: stepping round what blocks it";
       return d;
     }
-    if (blocked_since_s_ && now_s - *blocked_since_s_ > 3.0 && state_ == State::kJoining) {
+    if (blocked_s > 3.0 && state_ == State::kJoining) {
       blocked_since_s_.reset();
       const bool again = same_spot(blocked_goal_, position(goal_));
       blocked_goal_ = position(goal_);
