@@ -287,8 +287,8 @@ class Behavior {
   std::optional<Vec2> front_last_M_;
   std::optional<std::string> pending_say_;
   std::optional<double> blocked_since_s_;    // blocked (no progress) since; see kBlockedProgressM
-  Vec2 blocked_from_M_{0.0, 0.0};              // where the robot stood when the block began
-  std::optional<double> unblocked_since_s_;  // not blocked since, while blocked_since_s_ runs
+  Vec2 blocked_from_M_{0.0, 0.0};            // where the robot stood when the block began
+  std::optional<double> unblocked_since_s_;  // driving on unblocked since, while blocked_since_s_ runs
   std::optional<Vec2> blocked_goal_;  // the spot the robot was last blocked from while entering
   std::optional<Vec2> blocked_look_goal_;  // the goal it last looked from where it was blocked
   std::optional<Vec2> backoff_from_;       // backing off from an unseen blocker: where it started
