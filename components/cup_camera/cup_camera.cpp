@@ -36,13 +36,13 @@ class CupCamera final : public lineup::Component {
     settings.exposure_s =
         ctx.params().get_in_range<double>("exposure_s", 0.0, 0.0, 1.0, "exposure time, s; 0 = automatic");
     settings.gain_db = ctx.params().get_in_range<double>("gain_db", 0.0, -20.0, 40.0, "analogue gain, dB");
-    on_demand_ = ctx.param<bool>("on_demand", false,
-                                 "stream only as fast as camera/cup/demand asks (nothing when nobody asks)");
+    const bool on_demand = ctx.param<bool>("on_demand", false,
+                                           "stream only as fast as camera/cup/demand asks (nothing when nobody asks)");
     camera_ = hal::open<hal::Camera>(ctx);
     camera_->apply(settings);
     pub_ = ctx.publisher(lineup::topics::kCupImage);
     camera_->on_frame([this](const hal::MonoFrame& f) { publish(f); });
-    if (on_demand_) {
+    if (on_demand) {
       demand_.configure(ctx, lineup::topics::kCameraCupDemand,
                         [this](double rate_hz) { return camera_->set_rate_hz(rate_hz); });
     }
@@ -87,9 +87,7 @@ class CupCamera final : public lineup::Component {
   lineup::Publisher<msg::MonoImage> pub_;
   std::uint64_t seq_ = 0;
   std::uint64_t dropped_ = 0;
-  // On demand.
-  bool on_demand_ = false;
-  lineup::OnDemandRate demand_;
+  lineup::OnDemandRate demand_;  // on demand when configured (parameter on_demand)
 };
 
 }  // namespace drivers

@@ -145,13 +145,35 @@ class RenderWorker {
   std::thread thread_;  // last: starts when everything above exists
 };
 
-// Steps between images for a driver's asked rate: at least 1 / rate_hz (never fewer steps than
-// `every`, the camera's own rate); 0 (none) for rate 0.
 namespace {
-std::uint64_t period_steps(double rate_hz, std::uint64_t every, double step_s) {
-  if (rate_hz <= 0.0) return 0;
-  return std::max<std::uint64_t>(every, static_cast<std::uint64_t>(std::ceil(1.0 / (rate_hz * step_s) - 1e-6)));
-}
+// The steps at which a camera's images are made (the stereo pair, the cup holder's images): every
+// `every` steps (the camera's own rate; 0 = off) until its driver on demand asks for a rate
+// (sim/camera/stereo/rate, sim/cup/rate); then an image at least 1 / rate_hz after the last one,
+// never more often than every `every` steps, so that the asked rate is met exactly and no image
+// is made for the driver to drop; rate 0: none.
+class ImageSchedule {
+ public:
+  void start(std::uint64_t every) { every_ = period_ = every; }
+  std::uint64_t every() const { return every_; }
+  std::uint64_t period() const { return period_; }  // steps between images; 0 = none
+  // The driver's rate; false (nothing changed) when it is negative or not finite.
+  bool ask(double rate_hz, double step_s) {
+    if (!std::isfinite(rate_hz) || rate_hz < 0.0) return false;
+    period_ = rate_hz <= 0.0 ? 0
+                             : std::max<std::uint64_t>(every_, static_cast<std::uint64_t>(
+                                                                   std::ceil(1.0 / (rate_hz * step_s) - 1e-6)));
+    return true;
+  }
+  bool due(std::uint64_t t) const {
+    if (every_ == 0 || period_ == 0) return false;
+    return last_ ? t >= *last_ + period_ : t % every_ == 0;
+  }
+  void made(std::uint64_t t) { last_ = t; }
+
+ private:
+  std::uint64_t every_ = 0, period_ = 0;
+  std::optional<std::uint64_t> last_;  // the step of the last image made
+};
 }  // namespace
 
 class Simulator final : public lineup::Component {
@@ -217,8 +239,7 @@ class Simulator final : public lineup::Component {
     laser_every_ = every(laser_hz);
     truth_every_ = every(truth_hz);
     cup_every_ = every(5.0);
-    camera_every_ = camera_hz > 0.0 ? every(camera_hz) : 0;
-    camera_period_ = camera_every_;  // every pair until a driver on demand asks for fewer
+    pairs_.start(camera_hz > 0.0 ? every(camera_hz) : 0);
     trace_every_ = every(1.0 / trace_every_s);
     if (!trace_dir_.empty()) {
       std::error_code ec;
@@ -231,22 +252,15 @@ class Simulator final : public lineup::Component {
       trace_->robot_radius_m = world_->robot().params().radius_m;
       trace_->record(*world_);
     }
-    cup_image_every_ = cup_hz > 0.0 ? every(cup_hz) : 0;
-    cup_image_period_ = cup_image_every_;  // every image until a driver on demand asks for fewer
-    if (cup_image_every_ > 0) {
+    cup_images_.start(cup_hz > 0.0 ? every(cup_hz) : 0);
+    if (cup_images_.every() > 0) {
       cup_image_pub_ = ctx.publisher(topics::kSimCupImage);
-      // As for the stereo pair: a driver on demand asks for fewer images (none while nobody
-      // needs them), an image at least 1 / rate_hz after the last one (at most cup_camera_rate_hz).
+      // As for the stereo pair: a driver on demand asks for fewer images (none while nobody needs them).
       cup_rate_sub_ = ctx.subscribe(topics::kSimCupCameraRate, [this, step_s](const msg::CameraDemand& d) {
-        const double r = d.rate_hz();
-        if (!std::isfinite(r) || r < 0.0) {
-          ctx_->log().warn("sim/cup/rate: rate_hz {} ignored", r);
-          return;
-        }
-        cup_image_period_ = period_steps(r, cup_image_every_, step_s);
+        if (!cup_images_.ask(d.rate_hz(), step_s)) ctx_->log().warn("sim/cup/rate: rate_hz {} ignored", d.rate_hz());
       });
     }
-    if (camera_every_ > 0) {
+    if (pairs_.every() > 0) {
       try {
         cam.validate();
         scene_ = std::make_unique<render::StaticScene>(render::scene_of(*world_));
@@ -259,20 +273,16 @@ class Simulator final : public lineup::Component {
         head_.pan_rad = h.pan_rad();
         head_.tilt_rad = h.tilt_rad();
       });
-      // A driver on demand asks for fewer pairs (none while nobody needs them): a pair is then
-      // rendered once at least 1 / rate_hz after the last one (never faster than camera_rate_hz),
-      // so that the asked rate is met exactly and no pair is rendered for the driver to drop.
+      // A driver on demand asks for fewer pairs (none while nobody needs them): ImageSchedule.
       rate_sub_ = ctx.subscribe(topics::kSimCameraStereoRate, [this, step_s](const msg::CameraDemand& d) {
-        const double r = d.rate_hz();
-        const std::uint64_t before = camera_period_;
-        if (!std::isfinite(r) || r < 0.0) {
-          ctx_->log().warn("sim/camera/stereo/rate: rate_hz {} ignored", r);
+        const std::uint64_t before = pairs_.period();
+        if (!pairs_.ask(d.rate_hz(), step_s)) {
+          ctx_->log().warn("sim/camera/stereo/rate: rate_hz {} ignored", d.rate_hz());
           return;
         }
-        camera_period_ = period_steps(r, camera_every_, step_s);
-        if (camera_period_ != before)
-          ctx_->log().debug("stereo pairs: {}", camera_period_ == 0 ? std::string("none asked for")
-                                                                     : fmt::format("{:.2f} Hz", 1.0 / (static_cast<double>(camera_period_) * step_s)));
+        if (pairs_.period() != before)
+          ctx_->log().debug("stereo pairs: {}", pairs_.period() == 0 ? std::string("none asked for")
+                                                                      : fmt::format("{:.2f} Hz", 1.0 / (static_cast<double>(pairs_.period()) * step_s)));
       });
     }
 
@@ -304,7 +314,7 @@ class Simulator final : public lineup::Component {
     // Lockstep: the first poll publishes the devices (and renders the pair) at the current time
     // once every component of the host is active.
     lockstep_clock_sent_ = true;
-    if (camera_every_ > 0 && !render_) {
+    if (pairs_.every() > 0 && !render_) {
       const std::uint64_t generation = ++render_generation_;  // a worker of an earlier activation is ignored
       render_ = std::make_unique<RenderWorker>(camera_config_, *scene_, [this, generation] {
         ctx_->post([this, generation] {
@@ -341,7 +351,7 @@ class Simulator final : public lineup::Component {
                        pairs_rendered_, 100.0 * traced_share_sum_ / static_cast<double>(pairs_rendered_),
                        pairs_mostly_traced_);
     }
-    if (cup_image_every_ > 0) ctx_->log().info("{} cup-holder images rendered", cup_image_seq_);
+    if (cup_images_.every() > 0) ctx_->log().info("{} cup-holder images rendered", cup_image_seq_);
     write_trace();
   }
   void on_cleanup() override {
@@ -383,7 +393,7 @@ class Simulator final : public lineup::Component {
     if (!ctx_->others_quiescent(Nanos(world_->time_ns()))) return;  // the next idle executor polls again
     if (lockstep_clock_sent_) {
       publish_devices(false);
-      if (camera_tick(tick_)) submit_render();
+      if (pairs_.due(tick_)) submit_render();
       lockstep_clock_sent_ = false;
     } else {
       if (!advance()) {
@@ -435,23 +445,17 @@ class Simulator final : public lineup::Component {
     if (more) ctx_->post([this] { fast_batch(); });
   }
   // The next step would reach a camera tick while the previous pair is still rendering.
-  bool blocked_by_render() const { return render_busy_ && camera_tick(tick_ + 1); }
-  // A step at which a pair is rendered: camera_period_ steps after the last one (camera_every_
-  // until the sim backend of the stereo driver asks for a rate: sim/camera/stereo/rate; 0 = none).
-  bool camera_tick(std::uint64_t t) const {
-    if (camera_every_ == 0 || camera_period_ == 0) return false;
-    return last_render_tick_ ? t >= *last_render_tick_ + camera_period_ : t % camera_every_ == 0;
-  }
+  bool blocked_by_render() const { return render_busy_ && pairs_.due(tick_ + 1); }
   void submit_render() {
     if (!render_ || render_busy_ || camera_pub_.matched() == 0) return;
     RenderWorker::Job job;
     job.time_ns = world_->time_ns();
-    job.seq = tick_ / camera_every_;  // the frame's index: its noise seed, the same whoever listens
+    job.seq = tick_ / pairs_.every();  // the frame's index: its noise seed, the same whoever listens
     job.people = world_->people();
     job.robot_pose = world_->robot_state().pose;
     job.head = head_;
     render_busy_ = true;
-    last_render_tick_ = tick_;
+    pairs_.made(tick_);
     render_->submit(std::move(job));
   }
   // On the executor, after the render thread finished a job.
@@ -514,7 +518,7 @@ class Simulator final : public lineup::Component {
   bool one_step() {
     if (!advance()) return false;
     publish_all(false);
-    if (camera_tick(tick_)) submit_render();  // only when someone listens
+    if (pairs_.due(tick_)) submit_render();  // only when someone listens
     return true;
   }
   // One world step (false at the time limit), with the device watchdog and the trace.
@@ -567,16 +571,10 @@ class Simulator final : public lineup::Component {
     const bool cup = world_->cup_in_holder();
     if (all || tick_ % cup_every_ == 0 || cup != last_cup_) publish_cup(now, cup);
     last_cup_ = cup;
-    if (cup_image_period_ > 0 && (all || cup_image_tick())) {
-      last_cup_image_tick_ = tick_;
+    if (cup_images_.period() > 0 && (all || cup_images_.due(tick_))) {
+      cup_images_.made(tick_);
       publish_cup_image(now, cup);
     }
-  }
-  // A step at which a cup-holder image is made: cup_image_period_ steps after the last one
-  // (cup_image_every_ until the cup camera's sim backend asks for a rate: sim/cup/rate; 0 = none).
-  bool cup_image_tick() const {
-    if (cup_image_every_ == 0 || cup_image_period_ == 0) return false;
-    return last_cup_image_tick_ ? tick_ >= *last_cup_image_tick_ + cup_image_period_ : tick_ % cup_image_every_ == 0;
   }
 
   void publish_odometry(Nanos now) {
@@ -712,7 +710,7 @@ class Simulator final : public lineup::Component {
   // same images whoever listens.
   void publish_cup_image(Nanos now, bool cup) {
     if (cup_image_pub_.matched() == 0) return;
-    const std::uint64_t frame = tick_ / cup_image_every_;
+    const std::uint64_t frame = tick_ / cup_images_.every();
     render::CupHolderCameraConfig c = cup_camera_;
     render::cup_lighting(cup_lighting_, static_cast<double>(now.count()) * 1e-9, frame, world_->scenario().seed, c.gain,
                          c.offset_grey);
@@ -767,12 +765,10 @@ class Simulator final : public lineup::Component {
   lineup::Subscription heard_sub_;
   lineup::Timer timer_;
   // Cameras
-  std::uint64_t camera_every_ = 0;  // steps per frame; 0 = off
+  ImageSchedule pairs_;  // when stereo pairs are rendered
   std::uint64_t pairs_rendered_ = 0;       // for the log at deactivation
   std::uint64_t pairs_mostly_traced_ = 0;  // more than half of the pixels ray-cast
   double traced_share_sum_ = 0.0;
-  std::uint64_t camera_period_ = 0;   // steps between pairs (set with camera_every_; the driver's rate); 0 = none
-  std::optional<std::uint64_t> last_render_tick_;  // the step of the last pair submitted
   lineup::Subscription rate_sub_;
   std::uint64_t camera_seq_ = 0, camera_no_loan_ = 0, render_generation_ = 0;
   render::StereoCameraConfig camera_config_;
@@ -783,9 +779,7 @@ class Simulator final : public lineup::Component {
   lineup::Publisher<msg::StereoFrame> camera_pub_;
   lineup::Subscription head_sub_;
   // Cup-holder camera
-  std::uint64_t cup_image_every_ = 0;  // steps per image; 0 = off
-  std::uint64_t cup_image_period_ = 0;  // steps between images (cup_image_every_, or the driver's rate); 0 = none
-  std::optional<std::uint64_t> last_cup_image_tick_;
+  ImageSchedule cup_images_;  // when cup-holder images are made
   lineup::Subscription cup_rate_sub_;
   std::uint64_t cup_image_seq_ = 0, cup_no_loan_ = 0;
   render::CupHolderCameraConfig cup_camera_;

@@ -57,12 +57,12 @@ class StereoCamera final : public lineup::Component {
     ctx_ = &ctx;
     frame_id_ =
         ctx.param<std::string>("frame_id", "stereo_left", "frame of the left optical centre");
-    on_demand_ = ctx.param<bool>("on_demand", false,
-                                 "stream only as fast as camera/stereo/demand asks (nothing when nobody asks)");
+    const bool on_demand = ctx.param<bool>("on_demand", false,
+                                           "stream only as fast as camera/stereo/demand asks (nothing when nobody asks)");
     camera_ = hal::open<hal::StereoCamera>(ctx);
     pub_ = ctx.publisher(lineup::topics::kCameraStereo);
     camera_->on_pair([this](const hal::StereoPairView& p) { publish(p); });
-    if (on_demand_) {
+    if (on_demand) {
       demand_.configure(ctx, lineup::topics::kCameraStereoDemand,
                         [this](double rate_hz) { return camera_->set_rate_hz(rate_hz); });
     }
@@ -142,9 +142,7 @@ class StereoCamera final : public lineup::Component {
   bool have_last_ = false;
   lineup::Nanos last_stamp_{0};
   std::uint64_t seq_ = 0, dropped_ = 0, no_loan_ = 0;
-  // On demand.
-  bool on_demand_ = false;
-  lineup::OnDemandRate demand_;
+  lineup::OnDemandRate demand_;  // on demand when configured (parameter on_demand)
   std::uint64_t not_needed_ = 0;
 };
 
