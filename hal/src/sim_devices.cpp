@@ -104,7 +104,6 @@ class SimSpeech final : public Speech {
     per_char_s_ = ctx.params().get_in_range<double>("sim_speech_s_per_char", 0.07, 0.0, 1.0,
                                                     "simulated speech: time per character, s");
     heard_ = ctx.publisher(topics::kSimSpeechHeard);
-    timer_ = ctx.timer(std::chrono::milliseconds(20), [this] { tick(); });
   }
   void say(const std::string& text, std::uint32_t id) override {
     queue_.push_back({id, text});
@@ -154,7 +153,15 @@ class SimSpeech final : public Speech {
       ends_at_ = now + std::chrono::duration_cast<Nanos>(std::chrono::duration<double>(d));
       emit(current_.id, SpeechEvent::Kind::kStarted);
     }
+    // The timer runs only while something is said: an idle clock timer would wake this executor
+    // (and hold up the simulator's lockstep) every period for nothing.
+    if (speaking_ && !timer_) {
+      timer_ = ctx_.timer(kTick, [this] { tick(); });
+    } else if (!speaking_ && timer_) {
+      timer_.reset();  // safe from its own callback: the executor holds the entry while it runs
+    }
   }
+  static constexpr Nanos kTick = std::chrono::milliseconds(20);
   void emit(std::uint32_t id, SpeechEvent::Kind kind) {
     if (listener_) listener_(SpeechEvent{ctx_.now(), id, kind, {}});
   }

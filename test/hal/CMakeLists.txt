@@ -1,6 +1,6 @@
 # HAL and simulator slice (issue 3): the base safety layer, the backend registry, and the
 # simulator + base driver in one in-process host. Domains 100..102.
-lineup_catch_test(lineup_hal_tests 100 base_safety_test.cpp registry_test.cpp)
+lineup_catch_test(lineup_hal_tests 100 base_safety_test.cpp registry_test.cpp sim_speech_test.cpp)
 target_link_libraries(lineup_hal_tests PRIVATE lineup::hal)
 target_include_directories(lineup_hal_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
