@@ -79,6 +79,7 @@ Floor make_xavier_floor() {
   p["exit_waypoint"] = pose_deg(25.0, 16.4, 150.0);     // served people leave north of the line
   p["exit"] = pose_deg(22.0, 18.6, 90.0);
   p["line_side"] = pose_deg(23.0, 17.5, -90.0);         // late joiners who walk up from the side
+  p["line_near"] = pose_deg(23.6, 16.0, -90.0);         // ... and those who stand 2 m off the line's end
   return f;
 }
 
