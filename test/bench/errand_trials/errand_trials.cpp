@@ -498,15 +498,20 @@ int main(int argc, char** argv) {
   std::atomic<std::size_t> next{0};
   std::mutex print_mutex;
   const auto wall_start = SteadyClock::now();
+  auto since_start_s = [&] { return std::chrono::duration<double>(SteadyClock::now() - wall_start).count(); };
+  // When each trial began and ended (wall s from the start): the span of each mode.
+  std::vector<double> began_s(trials.size(), 0.0), ended_s(trials.size(), 0.0);
   std::vector<std::thread> workers;
   for (int j = 0; j < opt.jobs; ++j)
     workers.emplace_back([&, j] {
       for (std::size_t i = next++; i < trials.size() && !g_interrupted; i = next++) {
+        began_s[i] = since_start_s();
         try {
           verdicts[i] = run_trial(opt, trials[i], opt.first_domain + j, places);
         } catch (const std::exception& e) {
           verdicts[i].reason = e.what();
         }
+        ended_s[i] = since_start_s();
         std::lock_guard lock(print_mutex);
         const auto& t = trials[i];
         std::printf("%3zu %-11s %-5s seed %-5u %-4s sim %6.1f s wall %6.1f s  %s\n", i, t.family.c_str(),
@@ -557,6 +562,23 @@ int main(int argc, char** argv) {
   if (not_run > 0) std::printf("%zu trial(s) not run or interrupted: left out above\n", not_run);
   std::printf("wall %.0f s for %zu trials with %d job(s); simulated %.0f s; simulated/wall %.2f\n", wall_s,
               trials.size() - not_run, opt.jobs, sim_total_s, wall_s > 0 ? sim_total_s / wall_s : 0.0);
+  // Issue 6: the whole suite within 30 minutes. Each mode's span runs from its first trial's start
+  // to its last one's end (the two overlap by the trials in flight when the modes change over).
+  for (bool paper : modes) {
+    double first = -1.0, last = 0.0;
+    for (std::size_t i = 0; i < trials.size(); ++i) {
+      if (trials[i].paper_mode != paper || verdicts[i].reason.empty() || verdicts[i].reason == "interrupted") continue;
+      first = first < 0.0 ? began_s[i] : std::min(first, began_s[i]);
+      last = std::max(last, ended_s[i]);
+    }
+    if (first >= 0.0) std::printf("%s mode: %.1f min from its first trial's start to its last one's end\n", paper ? "paper" : "full", (last - first) / 60.0);
+  }
+  std::printf("goal: the suite within 30 min: %.1f min for %s  %s\n", wall_s / 60.0,
+              modes.size() == 2 ? "both modes" : (modes.front() ? "paper mode" : "full mode"),
+              not_run > 0       ? "- (trials not run)"
+              : opt.trials < 200 ? "- (the goal is for at least 200 trials per mode)"
+              : wall_s <= 1800.0 ? "MET"
+                                 : "NOT MET");
   std::printf("results: %s\n", (opt.out_dir / "trials.csv").c_str());
   if (g_interrupted) return 130;
   return opt.require_success && all[0] < all[1] ? 1 : 0;
