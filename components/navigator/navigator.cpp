@@ -13,7 +13,7 @@
 // | people/detections | in  | msg::People          | sensor  | camera rate            | robot frame; personal-space costs |
 // | nav/cmd_vel       | out | msg::VelocityCommand | command | control_rate_hz (10)   | while a goal runs, one zero after; source NAVIGATOR |
 // | nav/status        | out | msg::NavStatus       | state   | on change, status_rate_hz (2) while active | distance remaining (m), eta (s), reason |
-// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz                   | people_rate_hz (0.5) while a goal runs, else 0 |
+// | camera/stereo/demand | out | msg::CameraDemand | event   | 2 Hz                   | people_rate_hz (0.5) while a goal runs and someone may be near (attention_*), else 0 |
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -24,6 +24,7 @@
 #include <lineup/core/component.hpp>
 #include <lineup/core/header.hpp>
 #include <lineup/map/occupancy_map.hpp>
+#include <lineup/nav/attention.hpp>
 #include <lineup/nav/navigator.hpp>
 #include <lineup/topics.hpp>
 #include <spdlog/spdlog.h>
@@ -95,8 +96,21 @@ class NavigatorComponent final : public lineup::Component {
     const double status_hz = p.get_in_range<double>("status_rate_hz", 2.0, 0.1, 50.0, "nav/status rate while active, Hz");
     people_rate_hz_ = p.get_in_range<double>("people_rate_hz", 0.5, 0.0, 1000.0,
                                              "stereo pairs asked for while driving (camera/stereo/demand: personal-space costs), Hz");
+    people_on_attention_ = p.get<bool>(
+        "people_on_attention", true,
+        "ask for pairs only while someone may be near: a range return the map does not explain, people seen, "
+        "a goal's first seconds (false: all the way)");
+    nav::AttentionConfig ac;
+    ac.range_m = p.get_in_range<double>("attention_range_m", ac.range_m, 0.1, 20.0,
+                                        "range returns beyond this do not turn the camera on, m");
+    ac.unexplained_m = p.get_in_range<double>("attention_unexplained_m", ac.unexplained_m, 0.0, 5.0,
+                                              "a return this much nearer than the map's range turns it on, m");
+    ac.hold_s = p.get_in_range<double>("attention_hold_s", ac.hold_s, 0.0, 600.0, "pairs for this long after, s");
+    ac.start_s = p.get_in_range<double>("attention_start_s", ac.start_s, 0.0, 600.0,
+                                        "pairs for this long after a goal starts, s");
     try {
       nav_ = std::make_unique<nav::Navigator>(lineup::map::load_map(map_file), cfg);
+      attention_ = std::make_unique<nav::PeopleAttention>(ac);
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(std::string("bad parameters: ") + e.what());
     }
@@ -139,15 +153,23 @@ class NavigatorComponent final : public lineup::Component {
     bump_sub_.reset();
     people_sub_.reset();
     nav_.reset();
+    attention_.reset();
   }
 
  private:
-  // People are seen (for their personal-space costs) while a goal runs; the camera may rest else.
+  // People are seen (for their personal-space costs) while a goal runs and someone may be near;
+  // the camera may rest else.
   void publish_demand() {
+    const bool wanted = nav_->active() && (!people_on_attention_ || attention_->wanted(now_s()));
+    if (wanted != camera_wanted_ && nav_->active()) {
+      ctx_->log().debug("camera {} ({} range returns the map does not explain so far)",
+                        wanted ? "asked for: someone may be near" : "at rest: nobody near", attention_->unexplained());
+    }
+    camera_wanted_ = wanted;
     msg::CameraDemand d;
     lineup::stamp(d.header(), ctx_->now(), demand_seq_++, "base");
     d.requester("navigator");
-    d.rate_hz(static_cast<float>(nav_->active() ? people_rate_hz_ : 0.0));
+    d.rate_hz(static_cast<float>(wanted ? people_rate_hz_ : 0.0));
     d.hold_s(2.0f);  // refreshed every 0.5 s
     demand_pub_.publish(d);
   }
@@ -228,6 +250,7 @@ class NavigatorComponent final : public lineup::Component {
       publish_status(old);
     }
     const nav::Status s = nav_->go(goal, *X, now_s());
+    attention_->on_goal(now_s());
     if (s.state == nav::GoalState::kRejected) {
       ctx_->log().warn("goal {} rejected: {}", s.goal_id, s.reason);
       if (was_active) send(0.0, 0.0);
@@ -252,8 +275,10 @@ class NavigatorComponent final : public lineup::Component {
     for (std::size_t i = 0; i < 24; ++i) {
       if (!(s.fired_mask() & (1U << i))) continue;
       const double r = s.range_m()[i];
-      if (!std::isfinite(r) || r < s.range_min_m() || r > sensor_range_m_) continue;
+      if (!std::isfinite(r) || r < s.range_min_m()) continue;
       const double a = s.angle_rad()[i];
+      attend(s.mount_radius_m() * geom::unit(a), a, s.beam_width_rad(), r);
+      if (r > sensor_range_m_) continue;
       pts.push_back((s.mount_radius_m() + r) * geom::unit(a));
     }
     add_points(pts);
@@ -265,14 +290,26 @@ class NavigatorComponent final : public lineup::Component {
     const std::size_t n = std::min<std::size_t>(s.count(), s.ranges_m().size());
     for (std::size_t i = 0; i < n; ++i) {
       const double r = s.ranges_m()[i];
-      if (!std::isfinite(r) || r < s.range_min_m() || r > sensor_range_m_) continue;
+      if (!std::isfinite(r) || r < s.range_min_m()) continue;
       const double a = s.angle_min_rad() + static_cast<double>(i) * s.angle_increment_rad();
+      attend(geom::Vec2{s.mount_x_m(), 0.0}, a, 0.0, r);
+      if (r > sensor_range_m_) continue;
       pts.push_back(geom::Vec2{s.mount_x_m(), 0.0} + r * geom::unit(a));
     }
     add_points(pts);
   }
 
+  // A range return from the sensor at p_BS (robot frame) along bearing a_B: does the map explain it?
+  void attend(geom::Vec2 p_BS, double a_B, double width_rad, double range_m) {
+    if (!nav_->active()) return;
+    const auto X = pose();
+    if (!X) return;
+    attention_->on_return(nav_->costmap().map(), geom::to_world(*X, p_BS), X->theta_rad + a_B, width_rad, range_m,
+                          now_s());
+  }
+
   void on_people(const msg::People& people) {
+    if (people.people().size() > 0) attention_->on_people_seen(now_s());
     const auto X = pose();
     if (!X) return;
     std::vector<nav::PersonObs> obs;
@@ -350,6 +387,9 @@ class NavigatorComponent final : public lineup::Component {
   lineup::Timer control_timer_, status_timer_, demand_timer_;
   lineup::Publisher<msg::CameraDemand> demand_pub_;
   double people_rate_hz_ = 0.5;
+  std::unique_ptr<nav::PeopleAttention> attention_;
+  bool people_on_attention_ = true;
+  bool camera_wanted_ = false;
   std::uint64_t demand_seq_ = 0;
 };
 

@@ -62,6 +62,10 @@ struct Watch {
   bool localized_once = false;
   int pose_samples = 0, not_localized = 0;
   double err_sq = 0.0, err_max_m = 0.0, head_max_rad = 0.0;
+  // The navigator's camera demands while a goal runs: how many, how many asked for pairs, and
+  // where the robot was (ground truth) at each that did.
+  int demands = 0, demands_asking = 0;
+  std::vector<lineup::geom::Vec2> asked_at;
 };
 
 // The test observer and the host under test: watches nav/status, sim/ground_truth,
@@ -108,6 +112,16 @@ struct Rig {
     w.err_max_m = std::max(w.err_max_m, err);
     w.head_max_rad = std::max(w.head_max_rad, std::abs(lineup::geom::wrap_angle(e.pose().theta_rad() - t.theta_rad)));
   });
+  lineup::Subscription demand_sub =
+      obs.context.subscribe(topics::kCameraStereoDemand, [this](const msg::CameraDemand& d) {
+        std::lock_guard<std::mutex> lock(w.m);
+        if (d.requester().to_string() != "navigator" || !w.have_status || w.status.state() > msg::NAV_STATE_ACTIVE) return;
+        ++w.demands;
+        if (d.rate_hz() > 0.0f) {
+          ++w.demands_asking;
+          w.asked_at.push_back({w.truth.x_m, w.truth.y_m});
+        }
+      });
   lineup::Publisher<msg::DriveSelect> select = obs.context.publisher(topics::kDriveSelect);
   lineup::Publisher<msg::NavGoal> goal_pub = obs.context.publisher(topics::kNavGoal);
   lineup::Host host;
@@ -163,6 +177,8 @@ struct Leg {
 struct Localisation {
   int samples = 0, not_localized = 0;
   double rms_m = 0.0, max_m = 0.0, max_head_deg = 0.0;
+  int demands = 0, demands_asking = 0;  // the navigator's camera demands while driving
+  std::vector<lineup::geom::Vec2> asked_at;
 };
 
 // Runs one scenario through the legs; returns a failure description or "".
@@ -206,6 +222,9 @@ std::string run_batch_member(const std::string& scenario, double rtf, const std:
   loc->rms_m = w.pose_samples ? std::sqrt(w.err_sq / w.pose_samples) : 0.0;
   loc->max_m = w.err_max_m;
   loc->max_head_deg = w.head_max_rad * 180.0 / M_PI;
+  loc->demands = w.demands;
+  loc->demands_asking = w.demands_asking;
+  loc->asked_at = w.asked_at;
   return "";
 }
 
@@ -238,6 +257,21 @@ TEST_CASE("navigation in the simulator on the localizer: lab -> corridor -> foye
     CHECK(loc.max_m < 0.25);
     CHECK(loc.max_head_deg < 6.0);
     CHECK(loc.not_localized == 0);  // once localized, the flag stays (turns included)
+    // The camera (people's personal-space costs) is asked for at each goal's start and where
+    // someone may be near, not all the way through the empty lab and corridor.
+    WARN(r.scenario << ": the navigator asked for pairs in " << loc.demands_asking << " of " << loc.demands
+                    << " demands while driving");
+    CHECK(loc.demands > 20);
+    CHECK(loc.demands_asking >= 3);  // at least each goal's first look
+    if (std::string(r.scenario) == "nav_person_in_corridor.yaml") {
+      // ... on the way past the person standing in the corridor at (14.5, 10.55) (seen 159 of 244
+      // demands: the corridor is straight, the person in sight most of the way).
+      CHECK(std::any_of(loc.asked_at.begin(), loc.asked_at.end(), [](const lineup::geom::Vec2& p) {
+        return std::hypot(p.x_m - 14.5, p.y_m - 10.55) < 3.0 && p.x_m < 14.0;
+      }));
+    } else {
+      CHECK(loc.demands_asking < loc.demands / 4);  // at rest most of the way (12 and 24 of 244 seen)
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 # lineup::navigation: costmap, global planner, local controller and the navigator's goal logic
 # (issue 5), a plain library on lineup::map: no DDS.
 add_library(lineup_navigation STATIC
+  src/attention.cpp
   src/costmap.cpp
   src/planner.cpp
   src/controller.cpp
