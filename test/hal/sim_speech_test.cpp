@@ -42,7 +42,9 @@ struct Events {
 };
 
 struct Rig : lineup::test::DeviceContext {
-  Rig() : lineup::test::DeviceContext(kDomain, "speech", "{sim_speech_base_s: 0.05, sim_speech_s_per_char: 0.01}") {
+  Rig()
+      : lineup::test::DeviceContext(kDomain, "speech",
+                                    "{sim_speech_base_s: 0.05, sim_speech_s_per_char: 0.01}") {
     executor().run_sync(
         [&] {
           speech = lineup::hal::open<lineup::hal::Speech>(context);
@@ -98,7 +100,7 @@ TEST_CASE("sim speech: an utterance lasts base + per character, a queue is said 
   CHECK(std::chrono::steady_clock::now() - t0 >= 210ms);
   std::lock_guard<std::mutex> lock(r.events.m);
   const std::vector<std::pair<std::uint32_t, Kind>> order = {
-      {1, Kind::kQueued}, {1, Kind::kStarted}, {2, Kind::kQueued},
+      {1, Kind::kQueued},   {1, Kind::kStarted}, {2, Kind::kQueued},
       {1, Kind::kFinished}, {2, Kind::kStarted}, {2, Kind::kFinished}};
   CHECK(r.events.seen == order);
 }

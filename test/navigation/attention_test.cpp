@@ -29,7 +29,7 @@ TEST_CASE("attention: a return at the map's range is explained, one well short o
   CHECK(a.on_return(m, o, 0.0, 0.0, 2.0, 10.0));  // something 2 m short of the wall
   CHECK(a.unexplained() == 1);
   CHECK(a.wanted(10.0));
-  CHECK(a.wanted(13.9));       // hold_s 4
+  CHECK(a.wanted(13.9));  // hold_s 4
   CHECK_FALSE(a.wanted(14.1));
 }
 
@@ -62,10 +62,11 @@ TEST_CASE("attention: a thin ray that grazes a corner is explained within the po
   CHECK(thin.on_return(m, o, 0.0, 0.0, 1.5, 1.0));  // along the ray itself the wall is 7.45 m away
   PeopleAttention a({});                            // lateral_m 0.15: the corner counts
   CHECK_FALSE(a.on_return(m, o, 0.0, 0.0, 1.5, 1.0));
-  CHECK(a.on_return(m, o, 0.0, 0.0, 1.0, 1.0));     // half a metre short of the corner still counts
+  CHECK(a.on_return(m, o, 0.0, 0.0, 1.0, 1.0));  // half a metre short of the corner still counts
 }
 
-TEST_CASE("attention: a goal's first seconds and people seen ask for pairs; far and bad returns do not") {
+TEST_CASE(
+    "attention: a goal's first seconds and people seen ask for pairs; far and bad returns do not") {
   const auto m = empty_room(12.0, 4.0);
   AttentionConfig c;
   c.start_s = 2.0;

@@ -7,8 +7,8 @@
 // first start_s of a goal (a first look). A plain library: no DDS.
 //
 // The map's range along a beam is the least of `cone_rays` rays cast across its width (a sonar's
-// cone; none for a laser's ray) widened by lateral_m to either side (the pose is not exact): a
-// return shorter than that by more than unexplained_m counts.
+// cone; a laser's ray has none) widened by lateral_m to either side at the return's range (the
+// pose is not exact): a return shorter than that by more than unexplained_m counts.
 #include <cstddef>
 #include <optional>
 
@@ -17,13 +17,13 @@
 namespace lineup::nav {
 
 struct AttentionConfig {
-  double range_m = 4.0;         // returns beyond this do not count (about the detector's range)
-  double unexplained_m = 0.3;   // a return this much nearer than the map's range counts
-  double hold_s = 4.0;          // pairs for this long after the last cause
-  double start_s = 2.0;         // pairs for this long after a goal starts
-  double lateral_m = 0.15;       // the map counts this far either side of a ray (the pose's error)
-  int cone_rays = 9;            // rays across a beam (odd: the axis is one)
-  void validate() const;        // throws std::invalid_argument naming the field
+  double range_m = 4.0;        // returns beyond this do not count (about the detector's range)
+  double unexplained_m = 0.3;  // a return this much nearer than the map's range counts
+  double hold_s = 4.0;         // pairs for this long after the last cause
+  double start_s = 2.0;        // pairs for this long after a goal starts
+  double lateral_m = 0.15;     // the map counts this far either side of a ray (the pose's error)
+  int cone_rays = 9;           // rays across a beam (odd: the axis is one)
+  void validate() const;       // throws std::invalid_argument naming the field
 };
 
 class PeopleAttention {
@@ -33,8 +33,8 @@ class PeopleAttention {
 
   // One range return, measured from `origin_W` along `bearing_rad` (map frame), of a beam
   // `width_rad` wide (0: a thin ray). Returns true when the map does not explain it.
-  bool on_return(const map::OccupancyMap& map, geom::Vec2 origin_W, double bearing_rad, double width_rad,
-                 double range_m, double t_s);
+  bool on_return(const map::OccupancyMap& map, geom::Vec2 origin_W, double bearing_rad,
+                 double width_rad, double range_m, double t_s);
   void on_people_seen(double t_s) { cause(t_s); }
   void on_goal(double t_s) { goal_s_ = t_s; }
   // Are pairs wanted at t_s (the caller asks only while a goal runs)?
