@@ -262,50 +262,60 @@ class NavigatorComponent final : public lineup::Component {
     publish_status();
   }
 
-  void add_points(std::vector<geom::Vec2>& pts_B) {
-    const auto X = pose();
+  void add_points(const std::optional<geom::Pose2>& X, std::vector<geom::Vec2>& pts_B, double t_s) {
     if (!X) return;
     for (auto& p : pts_B) p = geom::to_world(*X, p);
-    nav_->add_obstacles(pts_B, now_s());
+    nav_->add_obstacles(pts_B, t_s);
+  }
+
+  // The pose a scan is taken at, and whether its returns are looked at for someone near.
+  struct ScanFrame {
+    std::optional<geom::Pose2> X;
+    double t_s = 0.0;
+    bool attend = false;
+  };
+  ScanFrame scan_frame() const {
+    ScanFrame f{pose(), now_s(), false};
+    f.attend = f.X && people_on_attention_ && nav_->active();
+    return f;
+  }
+  // A range return from the sensor at p_BS (robot frame) along bearing a_B: does the map explain it?
+  void attend(const ScanFrame& f, geom::Vec2 p_BS, double a_B, double width_rad, double range_m) {
+    if (!f.attend) return;
+    attention_->on_return(nav_->costmap().map(), geom::to_world(*f.X, p_BS), f.X->theta_rad + a_B, width_rad,
+                          range_m, f.t_s);
   }
 
   void on_sonar(const msg::SonarRing& s) {
     if (!use_sonar_) return;
+    const ScanFrame f = scan_frame();
     std::vector<geom::Vec2> pts;
     for (std::size_t i = 0; i < 24; ++i) {
       if (!(s.fired_mask() & (1U << i))) continue;
       const double r = s.range_m()[i];
       if (!std::isfinite(r) || r < s.range_min_m()) continue;
       const double a = s.angle_rad()[i];
-      attend(s.mount_radius_m() * geom::unit(a), a, s.beam_width_rad(), r);
+      attend(f, s.mount_radius_m() * geom::unit(a), a, s.beam_width_rad(), r);
       if (r > sensor_range_m_) continue;
       pts.push_back((s.mount_radius_m() + r) * geom::unit(a));
     }
-    add_points(pts);
+    add_points(f.X, pts, f.t_s);
   }
 
   void on_laser(const msg::LaserStripeScan& s) {
     if (!use_laser_) return;
+    const ScanFrame f = scan_frame();
     std::vector<geom::Vec2> pts;
     const std::size_t n = std::min<std::size_t>(s.count(), s.ranges_m().size());
     for (std::size_t i = 0; i < n; ++i) {
       const double r = s.ranges_m()[i];
       if (!std::isfinite(r) || r < s.range_min_m()) continue;
       const double a = s.angle_min_rad() + static_cast<double>(i) * s.angle_increment_rad();
-      attend(geom::Vec2{s.mount_x_m(), 0.0}, a, 0.0, r);
+      attend(f, geom::Vec2{s.mount_x_m(), 0.0}, a, 0.0, r);
       if (r > sensor_range_m_) continue;
       pts.push_back(geom::Vec2{s.mount_x_m(), 0.0} + r * geom::unit(a));
     }
-    add_points(pts);
-  }
-
-  // A range return from the sensor at p_BS (robot frame) along bearing a_B: does the map explain it?
-  void attend(geom::Vec2 p_BS, double a_B, double width_rad, double range_m) {
-    if (!nav_->active()) return;
-    const auto X = pose();
-    if (!X) return;
-    attention_->on_return(nav_->costmap().map(), geom::to_world(*X, p_BS), X->theta_rad + a_B, width_rad, range_m,
-                          now_s());
+    add_points(f.X, pts, f.t_s);
   }
 
   void on_people(const msg::People& people) {

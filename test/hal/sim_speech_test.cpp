@@ -71,7 +71,8 @@ struct Rig : lineup::test::DeviceContext {
   Events events;
 };
 
-// How often `e` runs out of work (each time it has woken for something) over `span`.
+// How often `e` runs out of work (each time it has woken for something) over `span`. A fixed
+// window, not a wait for a condition: what is counted is how often something happens in it.
 int wakes_over(const lineup::Executor& e, std::chrono::milliseconds span) {
   std::atomic<int> n{0};
   const int id = lineup::Executor::add_idle_listener([&](const lineup::Executor& x) {
@@ -112,8 +113,8 @@ TEST_CASE("sim speech: cancel ends the current utterance and drops the queued on
   r.cancel(0);
   CHECK(r.events.has(7, Kind::kCancelled));
   CHECK(r.events.has(8, Kind::kCancelled));
-  std::this_thread::sleep_for(200ms);
-  CHECK_FALSE(r.events.has(7, Kind::kFinished));
+  // Not finished even past the time it would have taken (1.05 s).
+  CHECK_FALSE(r.events.wait_for(7, Kind::kFinished, 1300ms));
   CHECK_FALSE(r.events.has(8, Kind::kStarted));
   // Speaks again afterwards.
   r.say("again", 9);
@@ -127,6 +128,5 @@ TEST_CASE("sim speech: silent, it does not wake its executor; speaking, it does"
   r.say("a sentence of some length to be said", 3);  // 0.41 s
   CHECK(wakes_over(r.executor(), 300ms) >= 5);
   REQUIRE(r.events.wait_for(3, Kind::kFinished, 3000ms));
-  std::this_thread::sleep_for(50ms);
   CHECK(wakes_over(r.executor(), 500ms) <= 2);
 }

@@ -524,6 +524,8 @@ int main(int argc, char** argv) {
   const double wall_s = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
 
   // ---- summary: success per family, full vs paper mode
+  // A trial never started, or stopped by us, has no verdict.
+  auto judged = [&](std::size_t i) { return !verdicts[i].reason.empty() && verdicts[i].reason != "interrupted"; };
   std::ofstream csv(opt.out_dir / "trials.csv");
   csv << "index,family,mode,seed,success,sim_s,wall_s,waiting_s,in_band_fraction,reason\n";
   double sim_total_s = 0.0;
@@ -532,7 +534,7 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const auto& t = trials[i];
     const auto& v = verdicts[i];
-    if (v.reason.empty() || v.reason == "interrupted") {  // never started, or stopped by us: no verdict
+    if (!judged(i)) {
       ++not_run;
       continue;
     }
@@ -567,7 +569,7 @@ int main(int argc, char** argv) {
   for (bool paper : modes) {
     double first = -1.0, last = 0.0;
     for (std::size_t i = 0; i < trials.size(); ++i) {
-      if (trials[i].paper_mode != paper || verdicts[i].reason.empty() || verdicts[i].reason == "interrupted") continue;
+      if (trials[i].paper_mode != paper || !judged(i)) continue;
       first = first < 0.0 ? began_s[i] : std::min(first, began_s[i]);
       last = std::max(last, ended_s[i]);
     }
