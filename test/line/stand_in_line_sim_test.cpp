@@ -1,8 +1,8 @@
 // stand_in_line in the simulator, end to end over DDS in one in-process host on the simulated
-// clock: simulator + base_driver + head_driver + stand_in_line, with two TEST-ONLY stand-ins while
-// their components are not in this tree: fake_people_detector (sim/ground_truth -> people/
-// detections WITH noise; the real people_detector on rendered stereo replaces it) and
-// dead_reckoning (nav/pose = known start pose + wheel odometry; the localiser replaces it).
+// clock: simulator + base_driver + head_driver + stand_in_line, with two TEST-ONLY stand-ins that
+// keep this test about stand_in_line alone: fake_people_detector (sim/ground_truth -> people/
+// detections WITH noise; the errand trials run the real people_detector on rendered stereo) and
+// dead_reckoning (nav/pose = known start pose + wheel odometry; the trials run the localizer).
 // line/cmd_vel is remapped to base/cmd_vel (no drive_mux here). The observer sends START and
 // judges against sim/ground_truth: the robot ends behind the last person who was in line when it
 // joined, at a spacing inside that person's closest..farthest band. The scenarios

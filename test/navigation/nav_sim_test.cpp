@@ -32,15 +32,17 @@ namespace {
 
 constexpr int kDomain = 171;
 
-// `localizer_start`: the localizer's start parameters (initial_place or initial_pose).
-lineup::HostConfig nav_host(const std::string& scenario, double rtf,
+// `localizer_start`: the localizer's start parameters (initial_place or initial_pose). The world
+// runs in lockstep (it steps once every executor of the host is idle), as the errand trials do: the
+// localizer and the navigator never fall behind simulated time, however loaded the machine (at a
+// free-running real-time factor of 10 a busy machine made the localizer lose its flag).
+lineup::HostConfig nav_host(const std::string& scenario,
                             const std::string& localizer_start = "initial_place: lab_home") {
   const std::string yaml =
       "host: {name: nav_sim_test, domain: " + std::to_string(kDomain) + ", clock: sim}\n"
       "components:\n"
       "  - {name: simulator, library: simulator,\n"
-      "     parameters: {scenario: '" + scenario + "', real_time_factor: " + std::to_string(rtf) +
-      ", camera_rate_hz: 0}}\n"
+      "     parameters: {scenario: '" + scenario + "', real_time_factor: 0, lockstep: true, camera_rate_hz: 0}}\n"
       "  - {name: base, library: base_driver, parameters: {backend: sim}}\n"
       "  - {name: mux, library: drive_mux}\n"
       "  - {name: localizer, library: localizer, parameters: {" + localizer_start + "}}\n"
@@ -126,8 +128,8 @@ struct Rig {
   lineup::Publisher<msg::NavGoal> goal_pub = obs.context.publisher(topics::kNavGoal);
   lineup::Host host;
 
-  Rig(const std::string& scenario, double rtf, const std::string& localizer_start = "initial_place: lab_home")
-      : host(nav_host(scenario, rtf, localizer_start)) {}
+  explicit Rig(const std::string& scenario, const std::string& localizer_start = "initial_place: lab_home")
+      : host(nav_host(scenario, localizer_start)) {}
 
   // Starts the host, gives the navigator the base, waits for ground truth and a pose.
   std::string start() {
@@ -182,9 +184,9 @@ struct Localisation {
 };
 
 // Runs one scenario through the legs; returns a failure description or "".
-std::string run_batch_member(const std::string& scenario, double rtf, const std::string& localizer_start,
+std::string run_batch_member(const std::string& scenario, const std::string& localizer_start,
                              std::vector<double>* times_s, Localisation* loc) {
-  Rig rig(scenario, rtf, localizer_start);
+  Rig rig(scenario, localizer_start);
   Watch& w = rig.w;
   if (auto failed = rig.start(); !failed.empty()) return failed;
 
@@ -242,7 +244,7 @@ TEST_CASE("navigation in the simulator on the localizer: lab -> corridor -> foye
     std::vector<double> times;
     Localisation loc;
     const std::string failure =
-        run_batch_member(std::string(LINEUP_TEST_SCENARIO_DIR "/") + r.scenario, 10.0, r.localizer_start, &times, &loc);
+        run_batch_member(std::string(LINEUP_TEST_SCENARIO_DIR "/") + r.scenario, r.localizer_start, &times, &loc);
     INFO("scenario " << r.scenario << ", localizer " << r.localizer_start);
     WARN(r.scenario << ": nav/pose vs ground truth RMS " << loc.rms_m << " m, max " << loc.max_m << " m, max heading "
                     << loc.max_head_deg << " deg; not localized in " << loc.not_localized << " of " << loc.samples
@@ -250,8 +252,8 @@ TEST_CASE("navigation in the simulator on the localizer: lab -> corridor -> foye
     CHECK(failure == "");
     CHECK(times.size() == 3);
     for (double t : times) CHECK(t > 0.0);
-    // nav/pose samples with a ground truth within 10 ms: 200-250 seen (equal stamps: 119 once, on a
-    // busy machine); the observer drops samples of both topics under load.
+    // nav/pose samples with a ground truth within 10 ms: 130-380 seen in lockstep (fewer when the
+    // observer's readers fall behind the world, which runs as fast as the host allows).
     CHECK(loc.samples > 50);
     CHECK(loc.rms_m < 0.10);
     CHECK(loc.max_m < 0.25);
@@ -276,7 +278,7 @@ TEST_CASE("navigation in the simulator on the localizer: lab -> corridor -> foye
 }
 
 TEST_CASE("navigation in the simulator: a goal inside a wall is refused and the robot stays put") {
-  Rig rig(LINEUP_TEST_SCENARIO_DIR "/nav_seed3.yaml", 10.0);
+  Rig rig(LINEUP_TEST_SCENARIO_DIR "/nav_seed3.yaml");
   Watch& w = rig.w;
   REQUIRE(rig.start() == "");
   lineup::geom::Pose2 before;
