@@ -344,6 +344,8 @@ int main(int argc, char** argv) {
            "facing_right,confidence,pcl_detected,pcl_x_m,pcl_z_m,pcl_err_m,pcl_false,"
            "cpu_disparity_ms,cpu_ours_ms,cpu_pcl_ms,height_m,head_width_m,neck_width_m,chest_width_m,chest_line_rms_m,"
            "chest_score,head_found,head_score,cluster_cells,head_offset_hough_m,head_offset_silhouette_m,"
+           "cue_hough_lat_m,cue_hough_dep_m,cue_sil,cue_sil_lat_m,cue_sil_dep_m,cue_neck,cue_neck_step_m,"
+           "cue_axis_lat,cue_axis_dep,"
            "miss_reason,miss_top_m,miss_cells,miss_chest_width_m,miss_neck_width_m,miss_head_width_m,"
            "miss_chest_score,miss_m,clusters\n";
     for (const Trial& t : all) {
@@ -362,6 +364,11 @@ int main(int argc, char** argv) {
           << t.d.chest.score << ','
           << t.d.head.found << ',' << t.d.head.score << ',' << t.d.cluster_cells << ','
           << t.d.head_offset_hough_m << ',' << t.d.head_offset_silhouette_m << ','
+          << t.d.facing_cues.hough_lat_m << ',' << t.d.facing_cues.hough_dep_m << ','
+          << t.d.facing_cues.silhouette << ',' << t.d.facing_cues.silhouette_lat_m << ','
+          << t.d.facing_cues.silhouette_dep_m << ',' << t.d.facing_cues.neck << ','
+          << t.d.facing_cues.neck_step_m << ',' << t.d.facing_cues.axis_lat << ','
+          << t.d.facing_cues.axis_dep << ','
           << t.miss_reason << ',' << t.miss.top_m << ',' << t.miss.cells << ','
           << t.miss.chest_width_m << ',' << t.miss.neck_width_m << ',' << t.miss.head_width_m
           << ',' << t.miss.chest_score << ',' << t.miss_m << ',' << t.clusters << '\n';

@@ -1592,6 +1592,21 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
         w_neck = toward * c.facing_neck_weight * (neck_near - head_near - c.facing_neck_step_m) * std::abs(f_dep);
       }
       const double along = w_hough + w_sil + w_neck;
+      {
+        auto& q = det.facing_cues;
+        const double hdx = head.x - chest.x, hdz = head.z - chest.z;
+        q.hough_lat_m = toward * (hdx * rz - hdz * rx) * f_lat;
+        q.hough_dep_m = toward * (hdx * rx + hdz * rz) * f_dep;
+        q.silhouette = sil;
+        if (sil) {
+          q.silhouette_lat_m = toward * ((hmx - cmx) * rz - (hmz - cmz) * rx) * f_lat;
+          q.silhouette_dep_m = toward * ((hmx - cmx) * rx + (hmz - cmz) * rz) * f_dep;
+        }
+        q.neck = head_near > 0.0 && neck_near > 0.0;
+        q.neck_step_m = q.neck ? neck_near - head_near : 0.0;
+        q.axis_lat = std::abs(f_lat);
+        q.axis_dep = std::abs(f_dep);
+      }
       det.head_offset_hough_m = toward * along_hough;
       det.head_offset_silhouette_m = toward * along_sil;
       if (along < 0.0) {

@@ -296,6 +296,19 @@ struct Detection {
   // head juts towards the camera, a front view), from the Hough centres and from the silhouettes.
   double head_offset_hough_m = 0.0;
   double head_offset_silhouette_m = 0.0;
+  // The terms of the front/back decision, each signed so that > 0 says "front" (for studying the
+  // weights offline; the benchmark writes them): the Hough and silhouette offsets split across the
+  // line of sight (lat) and along it (dep), each already multiplied by the minor axis' own part
+  // in that direction; the neck step (near surface of the neck rows less that of the nose rows,
+  // 0 when either is missing) and the axis' part along the line of sight (|f_dep|) it is scaled by.
+  struct FacingCues {
+    double hough_lat_m = 0.0, hough_dep_m = 0.0;
+    double silhouette_lat_m = 0.0, silhouette_dep_m = 0.0;
+    bool silhouette = false;
+    double neck_step_m = 0.0;
+    bool neck = false;
+    double axis_lat = 0.0, axis_dep = 0.0;  // |f_lat| and |f_dep|
+  } facing_cues;
 };
 
 struct StageTimings {
