@@ -554,6 +554,77 @@ TEST_CASE("furnished rooms: flat faces of furniture are not people", "[people_de
   CHECK(2 * with_check <= without_check);
 }
 
+// A cluster whose outline is hidden on one side at the chest, neck and nose levels by the image's
+// side or by nearer furniture shows the hiding edge, not a body: the accuracy bench's furnished
+// rooms where such slivers were taken for people (furnished_room.hpp) give far fewer false persons
+// with the rule; people hidden on one side by a person in front, as in a line, are all kept.
+TEST_CASE("a hidden outline: furniture behind furniture is not a person, a person behind a person is",
+          "[people_detection]") {
+  Fixture fx;
+  pd::DetectorConfig off;
+  off.reject_hidden_outline = false;
+  pd::PeopleDetector without(off);
+  const std::vector<int> rooms = {3, 13, 34, 175, 529};
+  det::Rng rng(424242);
+  int with_rule = 0, without_rule = 0, hidden_outlines = 0;
+  for (int i = 0; i <= rooms.back(); ++i) {
+    Pose2 robot;
+    const lr::StaticScene scene = det::furnished_room(rng, robot);
+    if (std::find(rooms.begin(), rooms.end(), i) == rooms.end()) continue;
+    for (std::uint64_t seed = 0; seed < 6; ++seed) {
+      fx.renderer.render(scene, {}, robot, lr::HeadState{0.0, 0.0},
+                         9000 + 10 * static_cast<std::uint64_t>(i) + seed, fx.frame);
+      const auto res = fx.detect_frame(fx.detector);
+      check_finite(res);
+      with_rule += static_cast<int>(res.people.size());
+      for (const auto& r : res.rejected) hidden_outlines += r.reason == pd::Rejection::kOutlineHidden;
+      without_rule += static_cast<int>(fx.detect_frame(without).people.size());
+    }
+  }
+  std::printf("[detect] furnished rooms: %d false persons with the hidden-outline rule (%d turned down), %d "
+              "without\n", with_rule, hidden_outlines, without_rule);
+  CHECK(without_rule >= 10);
+  CHECK(hidden_outlines >= without_rule / 2);
+  CHECK(3 * with_rule <= without_rule);
+
+  // A person behind another, one side hidden by them (as in the line seen from its end).
+  int found_with = 0, found_without = 0, scenes = 0;
+  std::uint32_t seed = 190;
+  for (double dist : {2.4, 2.8, 3.2}) {
+    for (double offset : {0.25, 0.35, 0.45, -0.25, -0.35, -0.45}) {
+      const Person front = lr::test::person(1, 1.8, 0.0, kPi + 0.3, seed++);
+      const Person behind = lr::test::person(2, dist, offset, kPi - 0.4, seed++);
+      const auto res = fx.run({front, behind}, seed++);
+      check_finite(res);
+      const Truth t = truth_of(behind, fx.frame);
+      found_with += match(res, t) != nullptr;
+      found_without += match(fx.detect_frame(without), t) != nullptr;
+      ++scenes;
+    }
+  }
+  std::printf("[detect] a person behind another: %d of %d found with the rule, %d without\n", found_with, scenes,
+              found_without);
+  CHECK(found_without >= 8);  // 9 of the 18 (the rest hidden too much to be found at all)
+  CHECK(found_with == found_without);
+
+  // Partly out of the image at 2 m (its side is 1.27 m off the axis there).
+  int side_with = 0, side_without = 0, side_scenes = 0;
+  for (double lateral : {0.95, 1.0, 1.05, 1.1, 1.15, -0.95, -1.0, -1.05, -1.1, -1.15}) {
+    const Person p = lr::test::person(1, 2.0, lateral, kPi, seed++);
+    const auto res = fx.run({p}, seed++);
+    const Truth t = truth_of(p, fx.frame);
+    side_with += match(res, t) != nullptr;
+    side_without += match(fx.detect_frame(without), t) != nullptr;
+    ++side_scenes;
+  }
+  std::printf("[detect] partly out of the image: %d of %d found with the rule, %d without\n", side_with,
+              side_scenes, side_without);
+  // Cut by the matcher's band on the left or the right side, their other side shows shoulders
+  // (9 of 10 found either way; without that rescue 4).
+  CHECK(side_without >= 8);
+  CHECK(side_with >= side_without - 1);
+}
+
 TEST_CASE("side view: the head is joined to the body", "[people_detection]") {
   Fixture fx;
   for (const double theta : {kPi / 2, -kPi / 2}) {

@@ -284,8 +284,9 @@ int main(int argc, char** argv) {
     // Every false person with its shape measurements and the box nearest to it.
     std::ofstream fcsv(out_dir + "/false_persons.csv");
     fcsv << "frame,det_x_m,det_z_m,height_m,head_width_m,neck_width_m,chest_width_m,chest_line_rms_m,chest_score,"
-            "head_found,head_score,cluster_cells,confidence,box_length_m,box_depth_m,box_height_m,"
-            "box_distance_m,box_yaw_to_view_deg,box_offset_m\n";
+            "head_found,head_score,cluster_cells,confidence,chest_cut,neck_cut,head_cut,step_left_m,step_right_m,"
+            "box_length_m,box_depth_m,"
+            "box_height_m,box_distance_m,box_yaw_to_view_deg,box_offset_m\n";
     det::Rng rng(424242);
     for (int i = 0; i < empty_frames; ++i) {
       Pose2 robot;
@@ -312,7 +313,8 @@ int main(int argc, char** argv) {
         fcsv << i << ',' << d.x_m << ',' << d.z_m << ',' << d.height_m << ',' << d.head_width_m << ','
              << d.neck_width_m << ',' << d.chest_width_m << ',' << d.chest_line_rms_m << ',' << d.chest.score
              << ',' << d.head.found
-             << ',' << d.head.score << ',' << d.cluster_cells << ',' << d.confidence;
+             << ',' << d.head.score << ',' << d.cluster_cells << ',' << d.confidence << ',' << d.chest_cut << ','
+             << d.neck_cut << ',' << d.head_cut << ',' << d.shoulder_step_m[0] << ',' << d.shoulder_step_m[1];
         if (best) {
           const double view = lineup::geom::heading_to(lineup::geom::position(robot), lineup::geom::position(best->pose));
           fcsv << ',' << best->length_m << ',' << best->depth_m << ',' << best->height_m << ','
@@ -345,7 +347,7 @@ int main(int argc, char** argv) {
            "cpu_disparity_ms,cpu_ours_ms,cpu_pcl_ms,height_m,head_width_m,neck_width_m,chest_width_m,chest_line_rms_m,"
            "chest_score,head_found,head_score,cluster_cells,head_offset_hough_m,head_offset_silhouette_m,"
            "cue_hough_lat_m,cue_hough_dep_m,cue_sil,cue_sil_lat_m,cue_sil_dep_m,cue_neck,cue_neck_step_m,"
-           "cue_axis_lat,cue_axis_dep,"
+           "cue_axis_lat,cue_axis_dep,chest_cut,neck_cut,head_cut,step_left_m,step_right_m,"
            "miss_reason,miss_top_m,miss_cells,miss_chest_width_m,miss_neck_width_m,miss_head_width_m,"
            "miss_chest_score,miss_m,clusters\n";
     for (const Trial& t : all) {
@@ -368,7 +370,8 @@ int main(int argc, char** argv) {
           << t.d.facing_cues.silhouette << ',' << t.d.facing_cues.silhouette_lat_m << ','
           << t.d.facing_cues.silhouette_dep_m << ',' << t.d.facing_cues.neck << ','
           << t.d.facing_cues.neck_step_m << ',' << t.d.facing_cues.axis_lat << ','
-          << t.d.facing_cues.axis_dep << ','
+          << t.d.facing_cues.axis_dep << ',' << t.d.chest_cut << ',' << t.d.neck_cut << ',' << t.d.head_cut << ','
+          << t.d.shoulder_step_m[0] << ',' << t.d.shoulder_step_m[1] << ','
           << t.miss_reason << ',' << t.miss.top_m << ',' << t.miss.cells << ','
           << t.miss.chest_width_m << ',' << t.miss.neck_width_m << ',' << t.miss.head_width_m
           << ',' << t.miss.chest_score << ',' << t.miss_m << ',' << t.clusters << '\n';

@@ -402,6 +402,7 @@ const char* to_string(Rejection r) {
     case Rejection::kChestTooNarrow: return "chest_too_narrow";
     case Rejection::kChestFlat: return "chest_flat";
     case Rejection::kNotFinite: return "not_finite";
+    case Rejection::kOutlineHidden: return "outline_hidden";
   }
   return "unknown";
 }
@@ -485,6 +486,8 @@ void DetectorConfig::validate() const {
           "flat_top_head_width_m", ">= 0 m");
   require(std::isfinite(flat_top_neck_to_head) && flat_top_neck_to_head >= 0.0,
           "flat_top_neck_to_head", ">= 0");
+  require(std::isfinite(hidden_outline_min_shoulder_step_m) && hidden_outline_min_shoulder_step_m >= 0.0,
+          "hidden_outline_min_shoulder_step_m", ">= 0 m");
   require(finite_positive(chest_semi_minor_m) && std::isfinite(chest_semi_major_m) &&
               chest_semi_major_m >= chest_semi_minor_m && chest_semi_major_m <= 1.0,
           "chest_semi_major_m", ">= chest_semi_minor_m > 0 and <= 1 m");
@@ -1312,40 +1315,93 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       static_cast<double>((c.disparity.min_disparity_px + c.disparity.num_disparities) * c.disparity.downscale) +
       kSideMarginPx;
   const double u_right_px = W - 1 - kSideMarginPx;
+  // Something within this many pixels outside the outline, and this much nearer than it, hides
+  // the body there. Between the two lies the strip of background that only one camera sees
+  // (no disparity): f b (1 / z_near - 1 / z_far), 13 px for someone at 1.8 m before someone
+  // at 2.9 m with f b = 60 px m.
+  constexpr double kBesidePx = 24.0;
+  constexpr double kNearerM = 0.10;
+  // Whether the outline cell ix_edge (depth z_edge) of row ih has, beyond it on the side `step`
+  // (-1: left, +1: right), the image's side or something nearer within kBesidePx: the cells
+  // whose bearing lies in that sliver and whose depth lies between min_depth_m and z_edge -
+  // kNearerM lie within the columns scanned.
+  // hidden_by says what hides it: kNotHidden, kImageSide, or the label of the nearer cell (-1: a
+  // cell of no cluster).
+  constexpr int kNotHidden = -3, kImageSide = -2;
+  // Cells labelled skip_label (a cluster's own, or kNotHidden for none) do not hide it.
+  auto hidden_by = [&](int ix_edge, int step, int ih, double z_edge, int skip_label) {
+    const double x_edge = x_of(ix_edge);
+    const double u = cx + f * x_edge / z_edge;
+    if (u < u_left_px || u > u_right_px) return kImageSide;
+    const double z_far = z_edge - kNearerM;
+    if (z_far <= c.min_depth_m) return kNotHidden;
+    const double t0 = x_edge / z_edge, t1 = (u + step * kBesidePx - cx) / f;  // tangents of the sliver
+    const double lo_t = std::min(t0, t1), hi_t = std::max(t0, t1);
+    const double x_lo = std::min(lo_t * c.min_depth_m, lo_t * z_far);
+    const double x_hi = std::max(hi_t * c.min_depth_m, hi_t * z_far);
+    const int ix0 = std::max(0, static_cast<int>(std::floor((x_lo + c.max_lateral_m) / cell)));
+    const int ix1 = std::min(nx - 1, static_cast<int>(std::floor((x_hi + c.max_lateral_m) / cell)));
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      if (ix == ix_edge) continue;
+      const auto i = static_cast<std::size_t>(idx(ix, ih));
+      const double z = map[i];
+      if (!(z > 0.0) || z > z_far || label[i] == skip_label) continue;
+      const double tz = x_of(ix) / z;
+      if (tz >= lo_t && tz <= hi_t) return label[i];
+    }
+    return kNotHidden;
+  };
+  auto hidden = [&](int ix_edge, int step, int ih, double z_edge) {
+    return hidden_by(ix_edge, step, ih, z_edge, kNotHidden) != kNotHidden;
+  };
+  // Which sides of a cluster's outline are not its own at a level (bit 1: left, 2: right): hidden
+  // in a third of the rows within band_m of it or more (by the image's side or something nearer);
+  // and on each side what hides it most often (hidden_by's codes).
+  struct OutlineCut {
+    int sides = 0;
+    std::array<int, 2> by{kNotHidden, kNotHidden};
+    std::array<double, 2> edge_m{0.0, 0.0};  // mean x of the outermost cells on each side
+  };
+  std::vector<std::pair<int, int>> cause_counts;  // (cause, rows), scratch
+  auto outline_cut = [&](int k, double level_h, double band_m) {
+    const int ih0 = std::max(0, static_cast<int>(std::floor((level_h - band_m - c.min_height_m) / cell)));
+    const int ih1 = std::min(nh - 1, static_cast<int>(std::floor((level_h + band_m - c.min_height_m) / cell)));
+    OutlineCut out;
+    for (int side = 0; side < 2; ++side) {
+      cause_counts.clear();
+      int n = 0, cut = 0;
+      double edge_sum = 0.0;
+      for (int ih = ih0; ih <= ih1; ++ih) {
+        const Row& r = row_of(k, ih);
+        if (r.count < 2) continue;
+        const int ix = side == 0 ? r.min_ix : r.max_ix;
+        const double z = map[static_cast<std::size_t>(idx(ix, ih))];
+        if (!(z > 0.0)) continue;
+        ++n;
+        edge_sum += x_of(ix);
+        const int by = hidden_by(ix, side == 0 ? -1 : 1, ih, z, k);  // not by its own nearer parts
+        if (by == kNotHidden) continue;
+        ++cut;
+        auto it = std::find_if(cause_counts.begin(), cause_counts.end(), [by](const auto& e) { return e.first == by; });
+        if (it == cause_counts.end()) {
+          cause_counts.emplace_back(by, 1);
+        } else {
+          ++it->second;
+        }
+      }
+      if (n > 0) out.edge_m[static_cast<std::size_t>(side)] = edge_sum / n;
+      if (n == 0 || 3 * cut < n) continue;
+      out.sides |= 1 << side;
+      out.by[static_cast<std::size_t>(side)] =
+          std::max_element(cause_counts.begin(), cause_counts.end(), [](const auto& a, const auto& b) {
+            return a.second < b.second;
+          })->first;
+    }
+    return out;
+  };
   auto silhouette_bearing = [&](int k, double level_h, double band_m, double& bearing) {
     const int ih0 = std::max(0, static_cast<int>(std::floor((level_h - band_m - c.min_height_m) / cell)));
     const int ih1 = std::min(nh - 1, static_cast<int>(std::floor((level_h + band_m - c.min_height_m) / cell)));
-    // Something within this many pixels outside the outline, and this much nearer than it, hides
-    // the body there. Between the two lies the strip of background that only one camera sees
-    // (no disparity): f b (1 / z_near - 1 / z_far), 13 px for someone at 1.8 m before someone
-    // at 2.9 m with f b = 60 px m.
-    constexpr double kBesidePx = 24.0;
-    constexpr double kNearerM = 0.10;
-    // Whether the outline cell ix_edge (depth z_edge) of row ih has, beyond it on the side `step`
-    // (-1: left, +1: right), the image's side or something nearer within kBesidePx: the cells
-    // whose bearing lies in that sliver and whose depth lies between min_depth_m and z_edge -
-    // kNearerM lie within the columns scanned.
-    auto hidden = [&](int ix_edge, int step, int ih, double z_edge) {
-      const double x_edge = x_of(ix_edge);
-      const double u = cx + f * x_edge / z_edge;
-      if (u < u_left_px || u > u_right_px) return true;
-      const double z_far = z_edge - kNearerM;
-      if (z_far <= c.min_depth_m) return false;
-      const double t0 = x_edge / z_edge, t1 = (u + step * kBesidePx - cx) / f;  // tangents of the sliver
-      const double lo_t = std::min(t0, t1), hi_t = std::max(t0, t1);
-      const double x_lo = std::min(lo_t * c.min_depth_m, lo_t * z_far);
-      const double x_hi = std::max(hi_t * c.min_depth_m, hi_t * z_far);
-      const int ix0 = std::max(0, static_cast<int>(std::floor((x_lo + c.max_lateral_m) / cell)));
-      const int ix1 = std::min(nx - 1, static_cast<int>(std::floor((x_hi + c.max_lateral_m) / cell)));
-      for (int ix = ix0; ix <= ix1; ++ix) {
-        if (ix == ix_edge) continue;
-        const double z = map[static_cast<std::size_t>(idx(ix, ih))];
-        if (!(z > 0.0) || z > z_far) continue;
-        const double tz = x_of(ix) / z;
-        if (tz >= lo_t && tz <= hi_t) return true;
-      }
-      return false;
-    };
     double sum = 0.0;
     int n = 0, cut = 0;
     for (int ih = ih0; ih <= ih1; ++ih) {
@@ -1389,6 +1445,16 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     rej.reason = why;
     result.rejected.push_back(rej);
   };
+  // The clusters taken for people so far, with their outlines' cuts (for the hidden-outline rule
+  // after the loop) and their measurements (if that rule turns them down).
+  struct Accepted {
+    int label;
+    std::array<OutlineCut, 3> cuts;  // chest, neck, nose levels
+    RejectedCluster rej;
+  };
+  std::vector<Accepted> accepted;
+  constexpr double kNeckBandM = 0.02;
+  constexpr double kMaxShoulderStepM = 0.35;  // people of the accuracy grids: up to 0.32 m
   for (int k = 0; k < n_clusters; ++k) {
     t = Clock::now();
     rej = {};
@@ -1629,6 +1695,14 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     det.neck_width_m = neck_w;
     det.chest_width_m = chest_w;
     det.chest_line_rms_m = rej.chest_line_rms_m;
+    const std::array<OutlineCut, 3> cuts{outline_cut(k, chest_h, c.facing_chest_band_m),
+                                         outline_cut(k, neck_h, kNeckBandM),
+                                         outline_cut(k, nose_h, c.facing_head_band_m)};
+    det.chest_cut = cuts[0].sides;
+    det.neck_cut = cuts[1].sides;
+    det.head_cut = cuts[2].sides;
+    // How far the chest's outline stands out beyond the neck's on each side (shoulders).
+    det.shoulder_step_m = {cuts[1].edge_m[0] - cuts[0].edge_m[0], cuts[0].edge_m[1] - cuts[1].edge_m[1]};
     bool finite = true;
     for (double v : {det.x_m, det.z_m, det.p_C_y_m, det.p_C_z_m, det.orientation_rad,
                      det.confidence, det.head.x_m, det.head.z_m}) {
@@ -1661,7 +1735,69 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       reject(Rejection::kCutOff);
     } else {
       result.people.push_back(det);
+      accepted.push_back({k, cuts, rej});
     }
+  }
+  // An outline hidden on one side at the chest, the neck and the nose levels alike, by the image's
+  // side or by something that is not a person, does not show the body's shape: the narrower neck
+  // and head that made it a person are where the hiding edge runs (furniture seen past a nearer
+  // box or at the image's side: 22 of the 32 false persons of two accuracy grids' 1200 empty
+  // rooms; none of their 944 people). Hidden by a person in front (people in a line) it stays.
+  // Nearest first, so that what hides a cluster has been judged before it.
+  if (c.reject_hidden_outline && !accepted.empty()) {
+    std::vector<std::size_t> order(accepted.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return result.people[a].z_m < result.people[b].z_m;
+    });
+    std::vector<char> keep(accepted.size(), 1);
+    auto is_person = [&](int label_k) {
+      for (std::size_t j = 0; j < accepted.size(); ++j) {
+        if (accepted[j].label == label_k) return keep[j] != 0;
+      }
+      return false;
+    };
+    for (const std::size_t i : order) {
+      const Accepted& a = accepted[i];
+      const Detection& d = result.people[i];
+      for (int side = 0; side < 2 && keep[i]; ++side) {
+        if (!(a.cuts[0].sides & a.cuts[1].sides & a.cuts[2].sides & (1 << side))) continue;
+        // Hidden by people: at two levels or more by someone taken for a person, at the others
+        // perhaps by cells of no cluster (an arm split off and dropped).
+        bool by_image_side = true;
+        int by_person = 0, by_nothing_kept = 0;
+        for (const OutlineCut& cut : a.cuts) {
+          const int by = cut.by[static_cast<std::size_t>(side)];
+          by_person += by >= 0 && is_person(by) ? 1 : 0;
+          by_nothing_kept += by == -1 ? 1 : 0;
+          by_image_side = by_image_side && by == kImageSide;
+        }
+        const bool by_people = by_person >= 2 && by_person + by_nothing_kept == 3;
+        if (by_people) continue;
+        // Cut by the image's side, the other side whole at the chest and the neck and showing
+        // shoulders: a person half out of the image (the other side of furniture is as straight
+        // as the cut one; a shoulder stands out from the neck by at most ~0.3 m).
+        const int other = 1 - side;
+        const bool other_whole = !((a.cuts[0].sides | a.cuts[1].sides) & (1 << other));
+        const double step_m = d.shoulder_step_m[static_cast<std::size_t>(other)];
+        if (by_image_side && other_whole && step_m >= c.hidden_outline_min_shoulder_step_m && step_m <= kMaxShoulderStepM) {
+          continue;
+        }
+        keep[i] = 0;
+      }
+    }
+    std::vector<Detection> kept;
+    kept.reserve(result.people.size());
+    for (std::size_t i = 0; i < accepted.size(); ++i) {
+      if (keep[i]) {
+        kept.push_back(std::move(result.people[i]));
+      } else {
+        RejectedCluster r = accepted[i].rej;
+        r.reason = Rejection::kOutlineHidden;
+        result.rejected.push_back(r);
+      }
+    }
+    result.people = std::move(kept);
   }
   result.timings.body_levels = levels_time;
   result.timings.hough = hough_time;

@@ -39,6 +39,7 @@
 // plane: orientation_rad = atan2(facing_x, facing_z), 0 = facing away from the camera (its back
 // is seen), +pi/2 = facing +x (right in the image), +-pi = facing the camera.
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -171,6 +172,15 @@ struct DetectorConfig {
   // their necks are narrow). 0 for either: no such check.
   double flat_top_head_width_m = 0.24;
   double flat_top_neck_to_head = 0.8;
+  // Nor a cluster whose outline on one side is hidden at the chest, neck and nose levels alike
+  // (in a third of each level's rows or more), by the image's side or by something nearer that
+  // is not a person: its widths are the hiding edge's, not a body's (rejection outline_hidden).
+  // Hidden by a person in front, as in a line, it is kept.
+  bool reject_hidden_outline = true;
+  // ... unless its other side, whole at the chest and the neck, shows shoulders: the chest's outline
+  // at least this far beyond the neck's (people in two accuracy grids: 99.5 % of them on their
+  // more stepped side; furniture's uncut side mostly under 3 cm).
+  double hidden_outline_min_shoulder_step_m = 0.04;
 
   // Hough transform.
   double chest_semi_major_m = 0.28;  // fixed ellipse: half the shoulder width plus the arms
@@ -292,6 +302,11 @@ struct Detection {
   double neck_width_m = 0.0;   // the neck row (3-row mean)
   double chest_width_m = 0.0;  // the chest slice
   double chest_line_rms_m = 0.0;  // the chest slice's RMS distance from its best-fit line
+  // Sides of the outline that are not the body's own (bit 1: left, 2: right; cut by the image's
+  // side or by something nearer beside it) at the chest, the neck and the nose levels.
+  int chest_cut = 0, neck_cut = 0, head_cut = 0;
+  // How far the chest's outline stands out beyond the neck's, left and right (the shoulders).
+  std::array<double, 2> shoulder_step_m{0.0, 0.0};
   // The head's offset from the chest towards the camera-facing side of the minor axis (> 0: the
   // head juts towards the camera, a front view), from the Hough centres and from the silhouettes.
   double head_offset_hough_m = 0.0;
@@ -339,6 +354,7 @@ enum class Rejection : std::uint8_t {
   kChestScore,         // no chest fit, or its score below min_chest_score
   kCutOff,             // its top touches the top of the image (top_margin_px)
   kNotFinite,          // a non-finite value in the detection (never published)
+  kOutlineHidden,      // one side of the outline hidden at chest, neck and nose, not by a person
 };
 const char* to_string(Rejection r);
 
