@@ -514,6 +514,23 @@ TEST_CASE("pillars of person height: the flat-top check removes them", "[people_
   CHECK(with_check < without_check);
 }
 
+// Renders the listed rooms of the accuracy bench's furnished rooms (furnished_room.hpp, room i the
+// i-th drawn from its seed) `seeds` times each with other image noise, calling `after` each time.
+template <typename F>
+void render_bench_rooms(Fixture& fx, const std::vector<int>& rooms, int seeds, std::uint64_t first_seed, F after) {
+  det::Rng rng(424242);
+  for (int i = 0; i <= rooms.back(); ++i) {
+    Pose2 robot;
+    const lr::StaticScene scene = det::furnished_room(rng, robot);
+    if (std::find(rooms.begin(), rooms.end(), i) == rooms.end()) continue;
+    for (int seed = 0; seed < seeds; ++seed) {
+      fx.renderer.render(scene, {}, robot, lr::HeadState{0.0, 0.0},
+                         first_seed + 10 * static_cast<std::uint64_t>(i) + static_cast<std::uint64_t>(seed), fx.frame);
+      after();
+    }
+  }
+}
+
 // The accuracy bench's furnished rooms (furnished_room.hpp) where the straightness check
 // (min_chest_line_rms_m, flat_chest_facing_rad) turned false persons down on the reduced grid:
 // a face of furniture seen face-on is straight in the chest slice, where a person's front or
@@ -525,28 +542,19 @@ TEST_CASE("furnished rooms: flat faces of furniture are not people", "[people_de
   pd::DetectorConfig no_flat;
   no_flat.min_chest_line_rms_m = 0.0;
   pd::PeopleDetector without(no_flat);
-  const std::vector<int> rooms = {47, 373, 471};
-  det::Rng rng(424242);
   int with_check = 0, flat = 0, without_check = 0;
-  for (int i = 0; i <= rooms.back(); ++i) {
-    Pose2 robot;
-    const lr::StaticScene scene = det::furnished_room(rng, robot);
-    if (std::find(rooms.begin(), rooms.end(), i) == rooms.end()) continue;
-    for (std::uint64_t seed = 0; seed < 8; ++seed) {
-      fx.renderer.render(scene, {}, robot, lr::HeadState{0.0, 0.0},
-                         7000 + 10 * static_cast<std::uint64_t>(i) + seed, fx.frame);
-      const auto res = fx.detect_frame(fx.detector);
-      check_finite(res);
-      with_check += static_cast<int>(res.people.size());
-      for (const auto& r : res.rejected) {
-        if (r.reason != pd::Rejection::kChestFlat) continue;
-        ++flat;
-        CHECK(r.chest_line_rms_m < pd::DetectorConfig{}.min_chest_line_rms_m);
-        CHECK(r.chest_width_m >= pd::DetectorConfig{}.min_slice_width_m);
-      }
-      without_check += static_cast<int>(fx.detect_frame(without).people.size());
+  render_bench_rooms(fx, {47, 373, 471}, 8, 7000, [&] {
+    const auto res = fx.detect_frame(fx.detector);
+    check_finite(res);
+    with_check += static_cast<int>(res.people.size());
+    for (const auto& r : res.rejected) {
+      if (r.reason != pd::Rejection::kChestFlat) continue;
+      ++flat;
+      CHECK(r.chest_line_rms_m < pd::DetectorConfig{}.min_chest_line_rms_m);
+      CHECK(r.chest_width_m >= pd::DetectorConfig{}.min_slice_width_m);
     }
-  }
+    without_check += static_cast<int>(fx.detect_frame(without).people.size());
+  });
   std::printf("[detect] furnished rooms: %d false persons with the straightness check (%d flat "
               "slices), %d without\n", with_check, flat, without_check);
   CHECK(flat >= 6);
@@ -564,23 +572,14 @@ TEST_CASE("a hidden outline: furniture behind furniture is not a person, a perso
   pd::DetectorConfig off;
   off.reject_hidden_outline = false;
   pd::PeopleDetector without(off);
-  const std::vector<int> rooms = {3, 13, 34, 175, 529};
-  det::Rng rng(424242);
   int with_rule = 0, without_rule = 0, hidden_outlines = 0;
-  for (int i = 0; i <= rooms.back(); ++i) {
-    Pose2 robot;
-    const lr::StaticScene scene = det::furnished_room(rng, robot);
-    if (std::find(rooms.begin(), rooms.end(), i) == rooms.end()) continue;
-    for (std::uint64_t seed = 0; seed < 6; ++seed) {
-      fx.renderer.render(scene, {}, robot, lr::HeadState{0.0, 0.0},
-                         9000 + 10 * static_cast<std::uint64_t>(i) + seed, fx.frame);
-      const auto res = fx.detect_frame(fx.detector);
-      check_finite(res);
-      with_rule += static_cast<int>(res.people.size());
-      for (const auto& r : res.rejected) hidden_outlines += r.reason == pd::Rejection::kOutlineHidden;
-      without_rule += static_cast<int>(fx.detect_frame(without).people.size());
-    }
-  }
+  render_bench_rooms(fx, {3, 13, 34, 175, 529}, 6, 9000, [&] {
+    const auto res = fx.detect_frame(fx.detector);
+    check_finite(res);
+    with_rule += static_cast<int>(res.people.size());
+    for (const auto& r : res.rejected) hidden_outlines += r.reason == pd::Rejection::kOutlineHidden;
+    without_rule += static_cast<int>(fx.detect_frame(without).people.size());
+  });
   std::printf("[detect] furnished rooms: %d false persons with the hidden-outline rule (%d turned down), %d "
               "without\n", with_rule, hidden_outlines, without_rule);
   CHECK(without_rule >= 10);
