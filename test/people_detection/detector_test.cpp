@@ -517,15 +517,18 @@ TEST_CASE("pillars of person height: the flat-top check removes them", "[people_
 // Renders the listed rooms of the accuracy bench's furnished rooms (furnished_room.hpp, room i the
 // i-th drawn from its seed) `seeds` times each with other image noise, calling `after` each time.
 template <typename F>
-void render_bench_rooms(Fixture& fx, const std::vector<int>& rooms, int seeds, std::uint64_t first_seed, F after) {
+void render_bench_rooms(Fixture& fx, const std::vector<int>& rooms, int seeds,
+                        std::uint64_t first_seed, F after) {
   det::Rng rng(424242);
   for (int i = 0; i <= rooms.back(); ++i) {
     Pose2 robot;
     const lr::StaticScene scene = det::furnished_room(rng, robot);
     if (std::find(rooms.begin(), rooms.end(), i) == rooms.end()) continue;
     for (int seed = 0; seed < seeds; ++seed) {
-      fx.renderer.render(scene, {}, robot, lr::HeadState{0.0, 0.0},
-                         first_seed + 10 * static_cast<std::uint64_t>(i) + static_cast<std::uint64_t>(seed), fx.frame);
+      fx.renderer.render(
+          scene, {}, robot, lr::HeadState{0.0, 0.0},
+          first_seed + 10 * static_cast<std::uint64_t>(i) + static_cast<std::uint64_t>(seed),
+          fx.frame);
       after();
     }
   }
@@ -566,8 +569,9 @@ TEST_CASE("furnished rooms: flat faces of furniture are not people", "[people_de
 // side or by nearer furniture shows the hiding edge, not a body: the accuracy bench's furnished
 // rooms where such slivers were taken for people (furnished_room.hpp) give far fewer false persons
 // with the rule; people hidden on one side by a person in front, as in a line, are all kept.
-TEST_CASE("a hidden outline: furniture behind furniture is not a person, a person behind a person is",
-          "[people_detection]") {
+TEST_CASE(
+    "a hidden outline: furniture behind furniture is not a person, a person behind a person is",
+    "[people_detection]") {
   Fixture fx;
   pd::DetectorConfig off;
   off.reject_hidden_outline = false;
@@ -580,8 +584,10 @@ TEST_CASE("a hidden outline: furniture behind furniture is not a person, a perso
     for (const auto& r : res.rejected) hidden_outlines += r.reason == pd::Rejection::kOutlineHidden;
     without_rule += static_cast<int>(fx.detect_frame(without).people.size());
   });
-  std::printf("[detect] furnished rooms: %d false persons with the hidden-outline rule (%d turned down), %d "
-              "without\n", with_rule, hidden_outlines, without_rule);
+  std::printf(
+      "[detect] furnished rooms: %d false persons with the hidden-outline rule (%d turned down), "
+      "%d without\n",
+      with_rule, hidden_outlines, without_rule);
   CHECK(without_rule >= 10);
   CHECK(hidden_outlines >= without_rule / 2);
   CHECK(3 * with_rule <= without_rule);
@@ -601,8 +607,8 @@ TEST_CASE("a hidden outline: furniture behind furniture is not a person, a perso
       ++scenes;
     }
   }
-  std::printf("[detect] a person behind another: %d of %d found with the rule, %d without\n", found_with, scenes,
-              found_without);
+  std::printf("[detect] a person behind another: %d of %d found with the rule, %d without\n",
+              found_with, scenes, found_without);
   CHECK(found_without >= 8);  // 9 of the 18 (the rest hidden too much to be found at all)
   CHECK(found_with == found_without);
 
@@ -616,8 +622,8 @@ TEST_CASE("a hidden outline: furniture behind furniture is not a person, a perso
     side_without += match(fx.detect_frame(without), t) != nullptr;
     ++side_scenes;
   }
-  std::printf("[detect] partly out of the image: %d of %d found with the rule, %d without\n", side_with,
-              side_scenes, side_without);
+  std::printf("[detect] partly out of the image: %d of %d found with the rule, %d without\n",
+              side_with, side_scenes, side_without);
   // Cut by the matcher's band on the left or the right side, their other side shows shoulders
   // (9 of 10 found either way; without that rescue 4).
   CHECK(side_without >= 8);

@@ -486,7 +486,8 @@ void DetectorConfig::validate() const {
           "flat_top_head_width_m", ">= 0 m");
   require(std::isfinite(flat_top_neck_to_head) && flat_top_neck_to_head >= 0.0,
           "flat_top_neck_to_head", ">= 0");
-  require(std::isfinite(hidden_outline_min_shoulder_step_m) && hidden_outline_min_shoulder_step_m >= 0.0,
+  require(std::isfinite(hidden_outline_min_shoulder_step_m) &&
+              hidden_outline_min_shoulder_step_m >= 0.0,
           "hidden_outline_min_shoulder_step_m", ">= 0 m");
   require(finite_positive(chest_semi_minor_m) && std::isfinite(chest_semi_major_m) &&
               chest_semi_major_m >= chest_semi_minor_m && chest_semi_major_m <= 1.0,
@@ -1335,7 +1336,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     if (u < u_left_px || u > u_right_px) return kImageSide;
     const double z_far = z_edge - kNearerM;
     if (z_far <= c.min_depth_m) return kNotHidden;
-    const double t0 = x_edge / z_edge, t1 = (u + step * kBesidePx - cx) / f;  // tangents of the sliver
+    const double t0 = x_edge / z_edge,
+                 t1 = (u + step * kBesidePx - cx) / f;  // tangents of the sliver
     const double lo_t = std::min(t0, t1), hi_t = std::max(t0, t1);
     const double x_lo = std::min(lo_t * c.min_depth_m, lo_t * z_far);
     const double x_hi = std::max(hi_t * c.min_depth_m, hi_t * z_far);
@@ -1382,7 +1384,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
         const int by = hidden_by(ix, side == 0 ? -1 : 1, ih, z, k);  // not by its own nearer parts
         if (by == kNotHidden) continue;
         ++cut;
-        auto it = std::find_if(cause_counts.begin(), cause_counts.end(), [by](const auto& e) { return e.first == by; });
+        auto it = std::find_if(cause_counts.begin(), cause_counts.end(),
+                               [by](const auto& e) { return e.first == by; });
         if (it == cause_counts.end()) {
           cause_counts.emplace_back(by, 1);
         } else {
@@ -1393,15 +1396,17 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       if (n == 0 || 3 * cut < n) continue;
       out.sides |= 1 << side;
       out.by[static_cast<std::size_t>(side)] =
-          std::max_element(cause_counts.begin(), cause_counts.end(), [](const auto& a, const auto& b) {
-            return a.second < b.second;
-          })->first;
+          std::max_element(cause_counts.begin(), cause_counts.end(),
+                           [](const auto& a, const auto& b) { return a.second < b.second; })
+              ->first;
     }
     return out;
   };
   auto silhouette_bearing = [&](int k, double level_h, double band_m, double& bearing) {
-    const int ih0 = std::max(0, static_cast<int>(std::floor((level_h - band_m - c.min_height_m) / cell)));
-    const int ih1 = std::min(nh - 1, static_cast<int>(std::floor((level_h + band_m - c.min_height_m) / cell)));
+    const int ih0 =
+        std::max(0, static_cast<int>(std::floor((level_h - band_m - c.min_height_m) / cell)));
+    const int ih1 =
+        std::min(nh - 1, static_cast<int>(std::floor((level_h + band_m - c.min_height_m) / cell)));
     double sum = 0.0;
     int n = 0, cut = 0;
     for (int ih = ih0; ih <= ih1; ++ih) {
@@ -1702,7 +1707,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     det.neck_cut = cuts[1].sides;
     det.head_cut = cuts[2].sides;
     // How far the chest's outline stands out beyond the neck's on each side (shoulders).
-    det.shoulder_step_m = {cuts[1].edge_m[0] - cuts[0].edge_m[0], cuts[0].edge_m[1] - cuts[1].edge_m[1]};
+    det.shoulder_step_m = {cuts[1].edge_m[0] - cuts[0].edge_m[0],
+                           cuts[0].edge_m[1] - cuts[1].edge_m[1]};
     bool finite = true;
     for (double v : {det.x_m, det.z_m, det.p_C_y_m, det.p_C_z_m, det.orientation_rad,
                      det.confidence, det.head.x_m, det.head.z_m}) {
@@ -1780,7 +1786,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
         const int other = 1 - side;
         const bool other_whole = !((a.cuts[0].sides | a.cuts[1].sides) & (1 << other));
         const double step_m = d.shoulder_step_m[static_cast<std::size_t>(other)];
-        if (by_image_side && other_whole && step_m >= c.hidden_outline_min_shoulder_step_m && step_m <= kMaxShoulderStepM) {
+        if (by_image_side && other_whole && step_m >= c.hidden_outline_min_shoulder_step_m &&
+            step_m <= kMaxShoulderStepM) {
           continue;
         }
         keep[i] = 0;

@@ -157,9 +157,9 @@ DetectorConfig detector_config_from(Parameters& p) {
   c.flat_top_neck_to_head = p.get_in_range<double>(
       "flat_top_neck_to_head", c.flat_top_neck_to_head, 0.0, 100.0,
       "see flat_top_head_width_m (0: off)");
-  c.reject_hidden_outline = p.get<bool>(
-      "reject_hidden_outline", c.reject_hidden_outline,
-      "reject a cluster whose outline is hidden on one side at chest, neck and nose, not by a person");
+  c.reject_hidden_outline = p.get<bool>("reject_hidden_outline", c.reject_hidden_outline,
+                                        "reject a cluster whose outline is hidden on one side at "
+                                        "chest, neck and nose, not by a person");
   c.hidden_outline_min_shoulder_step_m = p.get_in_range<double>(
       "hidden_outline_min_shoulder_step_m", c.hidden_outline_min_shoulder_step_m, 0.0, 1.0,
       "... unless the other side's chest outline stands this far (m) beyond the neck's");

@@ -177,9 +177,9 @@ struct DetectorConfig {
   // is not a person: its widths are the hiding edge's, not a body's (rejection outline_hidden).
   // Hidden by a person in front, as in a line, it is kept.
   bool reject_hidden_outline = true;
-  // ... unless its other side, whole at the chest and the neck, shows shoulders: the chest's outline
-  // at least this far beyond the neck's (people in two accuracy grids: 99.5 % of them on their
-  // more stepped side; furniture's uncut side mostly under 3 cm).
+  // ... unless its other side, whole at the chest and the neck, shows shoulders: the chest's
+  // outline at least this far beyond the neck's (people in two accuracy grids: 99.5 % of them on
+  // their more stepped side; furniture's uncut side mostly under 3 cm).
   double hidden_outline_min_shoulder_step_m = 0.04;
 
   // Hough transform.
