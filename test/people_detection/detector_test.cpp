@@ -592,6 +592,15 @@ TEST_CASE(
   CHECK(hidden_outlines >= without_rule / 2);
   CHECK(3 * with_rule <= without_rule);
 
+  // Whether `who` is found in the scene with the rule and without it: counted into the pair.
+  auto count_found = [&](const std::vector<Person>& people, const Person& who, std::uint64_t s,
+                         int& with, int& without_count) {
+    const auto res = fx.run(people, s);
+    check_finite(res);
+    const Truth t = truth_of(who, fx.frame);
+    with += match(res, t) != nullptr;
+    without_count += match(fx.detect_frame(without), t) != nullptr;
+  };
   // A person behind another, one side hidden by them (as in the line seen from its end).
   int found_with = 0, found_without = 0, scenes = 0;
   std::uint32_t seed = 190;
@@ -599,11 +608,7 @@ TEST_CASE(
     for (double offset : {0.25, 0.35, 0.45, -0.25, -0.35, -0.45}) {
       const Person front = lr::test::person(1, 1.8, 0.0, kPi + 0.3, seed++);
       const Person behind = lr::test::person(2, dist, offset, kPi - 0.4, seed++);
-      const auto res = fx.run({front, behind}, seed++);
-      check_finite(res);
-      const Truth t = truth_of(behind, fx.frame);
-      found_with += match(res, t) != nullptr;
-      found_without += match(fx.detect_frame(without), t) != nullptr;
+      count_found({front, behind}, behind, seed++, found_with, found_without);
       ++scenes;
     }
   }
@@ -616,10 +621,7 @@ TEST_CASE(
   int side_with = 0, side_without = 0, side_scenes = 0;
   for (double lateral : {0.95, 1.0, 1.05, 1.1, 1.15, -0.95, -1.0, -1.05, -1.1, -1.15}) {
     const Person p = lr::test::person(1, 2.0, lateral, kPi, seed++);
-    const auto res = fx.run({p}, seed++);
-    const Truth t = truth_of(p, fx.frame);
-    side_with += match(res, t) != nullptr;
-    side_without += match(fx.detect_frame(without), t) != nullptr;
+    count_found({p}, p, seed++, side_with, side_without);
     ++side_scenes;
   }
   std::printf("[detect] partly out of the image: %d of %d found with the rule, %d without\n",
