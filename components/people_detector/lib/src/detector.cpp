@@ -1283,12 +1283,17 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   };
   col_sum.assign(static_cast<std::size_t>(nx), 0.0);
   col_n.assign(static_cast<std::size_t>(nx), 0);
+  // The map rows within band_m of a level (first, last; clamped to the map).
+  auto band_rows = [&](double level_h, double band_m) {
+    return std::pair<int, int>{
+        std::max(0, static_cast<int>(std::floor((level_h - band_m - c.min_height_m) / cell))),
+        std::min(nh - 1, static_cast<int>(std::floor((level_h + band_m - c.min_height_m) / cell)))};
+  };
   // The midpoint of the cluster's outermost cells, averaged over the rows within band_m of a
   // level: the centre of a round body part seen from one side (its silhouette points are
   // where the line of sight grazes it), independent of its size.
   auto silhouette_mid = [&](int k, double level_h, double band_m, double& mx, double& mz) {
-    const int ih0 = std::max(0, static_cast<int>(std::floor((level_h - band_m - c.min_height_m) / cell)));
-    const int ih1 = std::min(nh - 1, static_cast<int>(std::floor((level_h + band_m - c.min_height_m) / cell)));
+    const auto [ih0, ih1] = band_rows(level_h, band_m);
     double sx = 0.0, sz = 0.0;
     int n = 0;
     for (int ih = ih0; ih <= ih1; ++ih) {
@@ -1366,8 +1371,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   };
   std::vector<std::pair<int, int>> cause_counts;  // (cause, rows), scratch
   auto outline_cut = [&](int k, double level_h, double band_m) {
-    const int ih0 = std::max(0, static_cast<int>(std::floor((level_h - band_m - c.min_height_m) / cell)));
-    const int ih1 = std::min(nh - 1, static_cast<int>(std::floor((level_h + band_m - c.min_height_m) / cell)));
+    const auto [ih0, ih1] = band_rows(level_h, band_m);
     OutlineCut out;
     for (int side = 0; side < 2; ++side) {
       cause_counts.clear();
@@ -1403,10 +1407,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     return out;
   };
   auto silhouette_bearing = [&](int k, double level_h, double band_m, double& bearing) {
-    const int ih0 =
-        std::max(0, static_cast<int>(std::floor((level_h - band_m - c.min_height_m) / cell)));
-    const int ih1 =
-        std::min(nh - 1, static_cast<int>(std::floor((level_h + band_m - c.min_height_m) / cell)));
+    const auto [ih0, ih1] = band_rows(level_h, band_m);
     double sum = 0.0;
     int n = 0, cut = 0;
     for (int ih = ih0; ih <= ih1; ++ih) {
