@@ -473,6 +473,62 @@ TEST_CASE("behaviour: blocked on the way round a bystander by something unseen: 
   CHECK(given_up_total >= 1);
 }
 
+// Seed 11232: going round a bystander on its way into the line, the robot was blocked by something
+// unseen, looked again, and found the line grown beyond its view; it moved down the line with the
+// ways round of the plan before still ahead of the new goal, on the far side of the bystander,
+// and stood blocked for good. Moving down the line starts from no waypoints.
+TEST_CASE("behaviour: moving down the line drops the ways round of the plan before",
+          "[behavior][bystander]") {
+  Rig rig = beside_line(mode(false), 2);
+  const TruePerson bystander{{-1.6, -0.8, -kPi / 2}, 9};
+  rig.people.push_back(bystander);
+  std::optional<TruePerson> unseen;  // legs for the laser only
+  rig.ranges = [&unseen](const Rig& r) {
+    std::vector<TruePerson> all = r.people;
+    if (unseen) all.push_back(*unseen);
+    return legs_in_front(r.robot, all);
+  };
+  REQUIRE(rig.run_until(
+      [&] { return rig.b.detail().find("going round them") != std::string::npos; }, 120.0));
+  // On its way to the first waypoint round them, something unseen stands 0.55 m ahead; five more
+  // join the line behind the second meanwhile, out to 5.05 m from the point of service.
+  const std::string plan = rig.b.plan_summary();
+  const std::size_t via = plan.find(" via (");
+  REQUIRE(via != std::string::npos);
+  Vec2 w{};
+  REQUIRE(std::sscanf(plan.c_str() + via, " via (%lf, %lf)", &w.x_m, &w.y_m) == 2);
+  const Vec2 here = position(rig.robot);
+  const Vec2 block = here + 0.55 * unit(heading(here, w));
+  unseen = TruePerson{{block.x_m, block.y_m, 0.0}, 20};
+  for (int i = 0; i < 5; ++i)
+    rig.people.push_back({{-1.65 - 0.85 * i, 0.0, 0.0}, static_cast<std::uint32_t>(3 + i)});
+  bool moved_down = false;
+  std::string plan_then;  // the plan as it starts down the line
+  REQUIRE(rig.run_until(
+      [&] {
+        if (!moved_down && rig.b.detail().rfind("moving down the line", 0) == 0) {
+          moved_down = true;
+          plan_then = rig.b.plan_summary();
+          unseen.reset();
+        }
+        return moved_down;
+      },
+      120.0));
+  INFO("plan when moving down the line: " << plan_then);
+  CHECK(plan_then.find(" via ") == std::string::npos);
+  double nearest_m = 10.0;
+  REQUIRE(rig.run_until(
+      [&] {
+        nearest_m = std::min(nearest_m, norm(position(rig.robot) - position(bystander.pose)));
+        return rig.b.state() == State::kInLine;
+      },
+      300.0));
+  CHECK(rig.b.line().members.size() == 7);
+  CHECK(rig.robot.x_m == Approx(-5.9).margin(0.2));
+  CHECK(std::abs(rig.robot.y_m) < 0.2);
+  CHECK(nearest_m > kContactM);
+}
+
 // Seed 9405: someone the camera does not see (too near), a little off the robot's way, where
 // the laser's fan (30 degrees) does not reach: only the sonar ring sees their legs. Their
 // shoulders and arms reach 0.23 m beyond the legs' centres, so while moving into place the
