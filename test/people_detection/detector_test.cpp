@@ -415,6 +415,63 @@ TEST_CASE("row-pair disparity: both rows of a pair share it, it agrees with ever
   CHECK_THROWS_WITH(pd::PeopleDetector(bad), Catch::Contains("row_step"));
 }
 
+// The matchers leave the image's left min_disparity + num_disparities columns without disparity;
+// padded on the left, the band keeps the disparities its pixels have (those nearer the edge than
+// their own disparity have no match), and they agree with the true depth.
+TEST_CASE("the matcher's left band: padded, its pixels keep their disparity", "[people_detection]") {
+  Fixture fx;
+  // At 2 m, 1.0 m to the left: the right shoulder lies in the 80-px band.
+  const Person p = lr::test::person(1, 2.0, 1.0, kPi, 5);
+  fx.run({p}, 5);
+  pd::MonoImageView l{fx.frame.left.width, fx.frame.left.height, fx.frame.left.data};
+  pd::MonoImageView r{fx.frame.right.width, fx.frame.right.height, fx.frame.right.data};
+  pd::DetectorConfig padded;
+  REQUIRE(padded.disparity.pad_left);
+  pd::DetectorConfig unpadded = padded;
+  unpadded.disparity.pad_left = false;
+  pd::PeopleDetector det_padded(padded), det_unpadded(unpadded);
+  const pd::DisparityImage a = det_padded.compute_disparity(l, r);
+  const pd::DisparityImage b = det_unpadded.compute_disparity(l, r);
+  REQUIRE(a.width_px == l.width_px);
+  REQUIRE(b.width_px == l.width_px);
+  const int w = a.width_px, band = padded.disparity.num_disparities;
+  const double fb = fx.frame.intrinsics.fx_px * fx.frame.baseline_m;
+  int matchable = 0, valid_a = 0, valid_b = 0, right_a = 0, valid_outside = 0, same_outside = 0;
+  for (int v = 0; v < a.height_px; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v * w + u);
+      const double z = fx.frame.depth.data[i];
+      const float da = a.disparity_px[i], db = b.disparity_px[i];
+      if (u >= band + 8) {
+        // Beyond the band the two agree (the padding changes the aggregation's start only).
+        if (db > 0.0f) {
+          ++valid_outside;
+          same_outside += std::abs(da - db) <= 0.5f ? 1 : 0;
+        }
+        continue;
+      }
+      if (u >= band) continue;
+      valid_b += db > 0.0f ? 1 : 0;
+      // In the band: pixels whose true disparity leaves their match inside the right image.
+      if (!std::isfinite(z) || z <= 0.0 || fb / z > u - 4) continue;
+      ++matchable;
+      valid_a += da > 0.0f ? 1 : 0;
+      right_a += da > 0.0f && std::abs(da - fb / z) <= 1.0 ? 1 : 0;
+    }
+  }
+  std::printf("[detect] left band (%d px): %d of %d matchable pixels valid padded, %d within 1 px "
+              "of the truth; %d valid unpadded; beyond it %d of %d the same\n",
+              band, valid_a, matchable, right_a, valid_b, same_outside, valid_outside);
+  CHECK(matchable > 10000);
+  CHECK(valid_b == 0);
+  CHECK(valid_a > matchable * 7 / 10);
+  CHECK(right_a > valid_a * 8 / 10);
+  CHECK(same_outside > valid_outside * 95 / 100);
+  // And the person whose shoulder lies in the band is found.
+  const Truth t = truth_of(p, fx.frame);
+  CHECK(match(fx.detect_frame(det_padded), t) != nullptr);
+}
+
 TEST_CASE("StereoBM matcher also finds a person", "[people_detection]") {
   Fixture fx;
   pd::DetectorConfig c;

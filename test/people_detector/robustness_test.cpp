@@ -216,7 +216,7 @@ TEST_CASE("side by side with shoulders touching: both found", "[robustness]") {
 TEST_CASE("very near (< 1 m) and far (> 4 m) people", "[robustness]") {
   Scene s;
   SECTION("near: never a crash; with the disparity range to see them, nothing false") {
-    // The default 64 px of disparity reach down to f b / 64 = 0.94 m: nearer surfaces alias to
+    // The default 80 px of disparity reach down to f b / 80 = 0.75 m: nearer surfaces alias to
     // wrong disparities, and a false detection may result (reported, not checked). With 128 px
     // (0.47 m) the near person is seen, but the head is above the image: the top-margin guard
     // drops them.
@@ -225,9 +225,9 @@ TEST_CASE("very near (< 1 m) and far (> 4 m) people", "[robustness]") {
     for (double x : {0.45, 0.6, 0.8, 0.95}) {
       const std::vector<Person> people{facing_robot(1, x, 0.0, 31)};
       s.detector = pd::PeopleDetector(pd::DetectorConfig{});
-      const Outcome o64 = s.run(people);
-      report(("near, 64 px " + std::to_string(x)).c_str(), o64, people);
-      CHECK(o64.result.status == pd::Status::kOk);
+      const Outcome o80 = s.run(people);
+      report(("near, 80 px " + std::to_string(x)).c_str(), o80, people);
+      CHECK(o80.result.status == pd::Status::kOk);
       s.detector = pd::PeopleDetector(wide);
       const Outcome o = s.run(people);
       report(("near, 128 px " + std::to_string(x)).c_str(), o, people);

@@ -1314,7 +1314,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   // None when an outline is not the body's own in a third of those rows or more: cut by the
   // image's side, or by something nearer just beside it (someone in front hides that side).
   // The image's sides for an outline: the right one, and on the left the band of the matcher's
-  // disparity range, where the left image has no match in the right one; a margin of a few
+  // disparity range, where the left image has no match in the right one (with pad_left, only
+  // the columns nearer the edge than the outline's own disparity, f b / z); a margin of a few
   // pixels (a 1 cm cell spans 2.5 px at 2 m, 5 px at 1 m).
   constexpr double kSideMarginPx = 6.0;
   const double u_left_px =
@@ -1338,7 +1339,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   auto hidden_by = [&](int ix_edge, int step, int ih, double z_edge, int skip_label) {
     const double x_edge = x_of(ix_edge);
     const double u = cx + f * x_edge / z_edge;
-    if (u < u_left_px || u > u_right_px) return kImageSide;
+    const double u_left_edge_px = c.disparity.pad_left ? fb / z_edge + kSideMarginPx : u_left_px;
+    if (u < u_left_edge_px || u > u_right_px) return kImageSide;
     const double z_far = z_edge - kNearerM;
     if (z_far <= c.min_depth_m) return kNotHidden;
     const double t0 = x_edge / z_edge,

@@ -32,6 +32,20 @@ struct DisparityMatcher::Impl {
   cv::Ptr<cv::StereoMatcher> matcher;
   cv::Mat disp16;
   cv::Mat small_left, small_right;  // the downscaled pair (downscale 2 or row_step 2)
+  cv::Mat padded_left, padded_right, padded_disp16;  // pad_left
+
+  // The matcher on a pair, padded on the left when configured; disp16 is the pair's size.
+  void match(const cv::Mat& left, const cv::Mat& right) {
+    const int pad = config.pad_left ? config.min_disparity_px + config.num_disparities : 0;
+    if (pad <= 0) {
+      matcher->compute(left, right, disp16);
+      return;
+    }
+    cv::copyMakeBorder(left, padded_left, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+    cv::copyMakeBorder(right, padded_right, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+    matcher->compute(padded_left, padded_right, padded_disp16);
+    disp16 = padded_disp16.colRange(pad, pad + left.cols);
+  }
 };
 
 DisparityMatcher::DisparityMatcher(const DisparityConfig& config) : impl_(std::make_unique<Impl>()) {
@@ -67,17 +81,17 @@ bool DisparityMatcher::compute(const MonoImageView& left, const MonoImageView& r
   const int row_step = scale == 1 ? std::max(1, impl_->config.row_step) : 1;
   try {
     if (scale == 1 && row_step == 1) {
-      impl_->matcher->compute(l, r, impl_->disp16);
+      impl_->match(l, r);
     } else if (scale == 1) {
       const cv::Size squat(left.width_px, left.height_px / row_step);
       cv::resize(l, impl_->small_left, squat, 0.0, 0.0, cv::INTER_AREA);
       cv::resize(r, impl_->small_right, squat, 0.0, 0.0, cv::INTER_AREA);
-      impl_->matcher->compute(impl_->small_left, impl_->small_right, impl_->disp16);
+      impl_->match(impl_->small_left, impl_->small_right);
     } else {
       const cv::Size small(left.width_px / scale, left.height_px / scale);
       cv::resize(l, impl_->small_left, small, 0.0, 0.0, cv::INTER_AREA);
       cv::resize(r, impl_->small_right, small, 0.0, 0.0, cv::INTER_AREA);
-      impl_->matcher->compute(impl_->small_left, impl_->small_right, impl_->disp16);
+      impl_->match(impl_->small_left, impl_->small_right);
     }
   } catch (const cv::Exception& e) {
     reason = std::string("stereo matcher failed: ") + e.what();

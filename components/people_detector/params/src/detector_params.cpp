@@ -70,6 +70,8 @@ DetectorConfig detector_config_from(Parameters& p) {
                                            "bm: prefilter clip level");
   d.row_step = p.get_in_range<int>("disparity_row_step", d.row_step, 1, 2,
                                    "match every row (1) or row pairs averaged (2, half the work)");
+  d.pad_left = p.get<bool>("disparity_pad_left", d.pad_left,
+                           "pad the pair on the left so the matcher's band keeps its disparities");
   d.disp12_max_diff_px = p.get_in_range<int>("disp12_max_diff_px", d.disp12_max_diff_px, -1, 64,
                                              "left-right consistency, px (-1 = off)");
 

@@ -57,7 +57,11 @@ enum class SgbmMode : std::uint8_t { kSgbm, kHh, kSgbm3Way, kHh4 };
 
 struct DisparityConfig {
   MatcherKind matcher = MatcherKind::kSgbm;
-  int num_disparities = 64;        // px, a positive multiple of 16 (64: down to 0.94 m at f b = 60)
+  // px, a positive multiple of 16. 80: down to 0.75 m at f b = 60 px m (64 reached 0.94 m: a
+  // person at 1 m, their front at ~0.85 m, aliased to wrong disparities, and so did someone just
+  // in front of the robot); on the accuracy grid's 1 m row it finds 31 more people and leaves 44
+  // fewer false ones, at no measured cost in time (docs/detection_benchmarks.md).
+  int num_disparities = 80;
   // odd, 1..21 (StereoBM: 5..21, set it: 3 is too small for it). 3 with row_step 2 tells fronts
   // from backs better than 7 with every row, at half the matcher's time; the near side views it
   // split are joined by head_join_contact_cells (docs/detection_benchmarks.md, 2026-12-24).
@@ -83,6 +87,13 @@ struct DisparityConfig {
   // resolution (depth is unchanged); the matcher's work halves. block_size_px is then in
   // matched rows (a block covers twice its height in image rows). Applies with downscale 1.
   int row_step = 2;
+  // StereoSGBM and StereoBM leave the image's left min_disparity_px + num_disparities columns
+  // without disparity (a left pixel's candidates there reach past the right image's edge), though
+  // only the columns nearer the edge than the true disparity lack a match (80 px against 30 for
+  // someone at 2 m). true: both images get that many columns of their edge pixels added on the
+  // left before matching and the result is cropped back, so that the band keeps the disparities
+  // it has; the matcher's work grows by the band's share of the width.
+  bool pad_left = true;
 };
 
 struct DetectorConfig {

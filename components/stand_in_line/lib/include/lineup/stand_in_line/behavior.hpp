@@ -62,9 +62,10 @@ struct BehaviorConfig {
   double stop_clearance_m = 0.18;   // stop driving forward when an obstacle is this close to the rim
   // Looking.
   double camera_fov_rad = 1.0;      // usable horizontal field of the detector (65 deg camera, margins)
-  // People are detected from here ... (the detector with 64 disparities finds, tilted up 8
-  // degrees, 0 % at 0.9 m, 34 % at 1.0, 80 % at 1.1, 95 % at 1.2 and 99 % from 1.25 m: nearer, a
-  // track is not missed, and a tracked body hides what stands behind it)
+  // People are detected from here ... (the detector with 64 disparities, the default until
+  // 2026-12-25, found, tilted up 8 degrees, 0 % at 0.9 m, 34 % at 1.0, 80 % at 1.1, 95 % at 1.2
+  // and 99 % from 1.25 m; not measured again with 80: nearer, a track is not missed, and a
+  // tracked body hides what stands behind it)
   double camera_min_range_m = 1.2;
   double camera_max_range_m = 3.8;  // ... to here
   double head_settle_s = 0.4;       // after the head stops, before detections count
