@@ -59,8 +59,9 @@ struct DisparityConfig {
   MatcherKind matcher = MatcherKind::kSgbm;
   // px, a positive multiple of 16. 80: down to 0.75 m at f b = 60 px m (64 reached 0.94 m: a
   // person at 1 m, their front at ~0.85 m, aliased to wrong disparities, and so did someone just
-  // in front of the robot); on the accuracy grid's 1 m row it finds 31 more people and leaves 44
-  // fewer false ones, at no measured cost in time (docs/detection_benchmarks.md).
+  // in front of the robot); with pad_left, the full accuracy grid finds 46 more of the
+  // 120 people of its 1 m row, and its frames with a person hold 3 false ones instead of 48, at
+  // no measured cost in time (docs/detection_benchmarks.md, 2026-12-25).
   int num_disparities = 80;
   // odd, 1..21 (StereoBM: 5..21, set it: 3 is too small for it). 3 with row_step 2 tells fronts
   // from backs better than 7 with every row, at half the matcher's time; the near side views it
