@@ -18,9 +18,10 @@
 #include <string>
 #include <vector>
 
+#include "bench_people.hpp"
+#include "furnished_room.hpp"
 #include "lineup/people_detection/detector.hpp"
 #include "lineup/sim/render/stereo_renderer.hpp"
-#include "furnished_room.hpp"
 #include "scenes.hpp"
 
 namespace pd = lineup::people_detection;
@@ -503,9 +504,11 @@ TEST_CASE("furniture of person height: the body-shape checks remove false person
   off.max_neck_to_head_width = 100.0;
   off.max_neck_to_chest_width = 100.0;
   off.flat_top_head_width_m = 0.0;
+  off.wide_top_head_width_m = 0.0;
   pd::PeopleDetector without(off);
   pd::DetectorConfig no_flat_top;
   no_flat_top.flat_top_head_width_m = 0.0;
+  no_flat_top.wide_top_head_width_m = 0.0;
   pd::PeopleDetector without_flat_top(no_flat_top);
   const auto map = lr::test::room_map(10.0, 8.0, -2.0, -4.0);
   int with_checks = 0, without_checks = 0, without_flat_top_check = 0;
@@ -545,6 +548,7 @@ TEST_CASE("pillars of person height: the flat-top check removes them", "[people_
   Fixture fx;
   pd::DetectorConfig no_flat_top;
   no_flat_top.flat_top_head_width_m = 0.0;
+  no_flat_top.wide_top_head_width_m = 0.0;
   pd::PeopleDetector without(no_flat_top);
   // A small room (6 m x 5 m, the robot 1 m from a wall): the pillars stand against walls 1-3 m
   // behind them, as in the bench's rooms.
@@ -575,7 +579,7 @@ TEST_CASE("pillars of person height: the flat-top check removes them", "[people_
 // i-th drawn from its seed) `seeds` times each with other image noise, calling `after` each time.
 template <typename F>
 void render_bench_rooms(Fixture& fx, const std::vector<int>& rooms, int seeds,
-                        std::uint64_t first_seed, F after) {
+                        std::uint64_t first_seed, F after, double tilt_rad = 0.0) {
   det::Rng rng(424242);
   for (int i = 0; i <= rooms.back(); ++i) {
     Pose2 robot;
@@ -583,7 +587,7 @@ void render_bench_rooms(Fixture& fx, const std::vector<int>& rooms, int seeds,
     if (std::find(rooms.begin(), rooms.end(), i) == rooms.end()) continue;
     for (int seed = 0; seed < seeds; ++seed) {
       fx.renderer.render(
-          scene, {}, robot, lr::HeadState{0.0, 0.0},
+          scene, {}, robot, lr::HeadState{0.0, tilt_rad},
           first_seed + 10 * static_cast<std::uint64_t>(i) + static_cast<std::uint64_t>(seed),
           fx.frame);
       after();
@@ -601,6 +605,7 @@ TEST_CASE("furnished rooms: flat faces of furniture are not people", "[people_de
   Fixture fx;
   pd::DetectorConfig no_flat;
   no_flat.min_chest_line_rms_m = 0.0;
+  no_flat.min_chest_line_rms_any_m = 0.0;
   pd::PeopleDetector without(no_flat);
   int with_check = 0, flat = 0, without_check = 0;
   render_bench_rooms(fx, {47, 373, 471}, 8, 7000, [&] {
@@ -620,6 +625,86 @@ TEST_CASE("furnished rooms: flat faces of furniture are not people", "[people_de
   CHECK(flat >= 6);
   CHECK(without_check >= 6);
   CHECK(2 * with_check <= without_check);
+}
+
+// Far heads are a few pixels wide: their rows' widths are noisy by a pixel or two, and a neck
+// measured as wide as the head or a little wider is no sign of furniture there. The tolerance
+// (neck_to_head_tolerance_px) is in pixels, so that near furniture with a "neck" 1-3 cm wider
+// than its "head" stays out: the accuracy bench's furnished rooms where a ratio of 1.2 instead
+// let such furniture in at 1-1.2 m (rooms 41, 125, 141, 257), drawn with other noise than the
+// bench's.
+TEST_CASE("far heads: the neck may be a few pixels wider than the head", "[people_detection]") {
+  Fixture fx;
+  pd::DetectorConfig no_tolerance;
+  no_tolerance.neck_to_head_tolerance_px = 0.0;
+  pd::PeopleDetector strict(no_tolerance);
+  int with_tolerance = 0, without = 0, n = 0;
+  for (const int shape : {1, 2, 4}) {  // the bench's tall, short and slim_hat shapes
+    for (const double x_m : {3.5, 4.0}) {
+      for (const double y_m : {-1.0, 1.0}) {
+        for (int view = 0; view < 8; ++view) {
+          Person p =
+              lr::test::person(1, x_m, y_m, view * kPi / 4.0, 200 + static_cast<std::uint32_t>(n));
+          p.body = det::body_of(shape, 200 + static_cast<std::uint32_t>(n));
+          const auto res = fx.run({p}, 200 + static_cast<std::uint64_t>(n));
+          check_finite(res);
+          const Truth t = truth_of(p, fx.frame);
+          with_tolerance += match(res, t) != nullptr ? 1 : 0;
+          without += match(fx.detect_frame(strict), t) != nullptr ? 1 : 0;
+          ++n;
+        }
+      }
+    }
+  }
+  pd::DetectorConfig ratio;
+  ratio.max_neck_to_head_width = 1.2;
+  ratio.neck_to_head_tolerance_px = 0.0;
+  pd::PeopleDetector loose(ratio);
+  int near_false = 0, near_false_loose = 0;
+  render_bench_rooms(fx, {41, 125, 141, 257}, 4, 9500, [&] {
+    const auto res = fx.detect_frame(fx.detector);
+    check_finite(res);
+    near_false += static_cast<int>(res.people.size());
+    near_false_loose += static_cast<int>(fx.detect_frame(loose).people.size());
+  });
+  std::printf(
+      "[detect] far heads at 3.5-4 m: %d of %d found with the tolerance, %d without; near "
+      "furniture: %d false persons with it, %d with a ratio of 1.2\n",
+      with_tolerance, n, without, near_false, near_false_loose);
+  CHECK(with_tolerance > without);
+  CHECK(near_false < near_false_loose);
+}
+
+// At any angle to the line of sight, a chest slice within min_chest_line_rms_any_m of its line is
+// a plane: a face of furniture seen obliquely, which the face-on check lets through. The accuracy
+// grids' people measured 4.1 mm and more at any angle; room 68 of the bench's furnished rooms (a
+// false person of the issue's full grid, 0 mm) is drawn with other noise than the bench's.
+TEST_CASE("furnished rooms: a face seen obliquely, straight in the chest slice, is not a person",
+          "[people_detection]") {
+  Fixture fx;
+  pd::DetectorConfig face_on_only;
+  face_on_only.min_chest_line_rms_any_m = 0.0;
+  pd::PeopleDetector without(face_on_only);
+  const pd::DetectorConfig defaults;
+  int with_check = 0, without_check = 0, oblique_flat = 0;
+  render_bench_rooms(fx, {68}, 8, 9000, [&] {
+    const auto res = fx.detect_frame(fx.detector);
+    check_finite(res);
+    with_check += static_cast<int>(res.people.size());
+    for (const auto& r : res.rejected) {
+      if (r.reason == pd::Rejection::kChestFlat &&
+          r.chest_line_rms_m < defaults.min_chest_line_rms_any_m) {
+        ++oblique_flat;
+      }
+    }
+    without_check += static_cast<int>(fx.detect_frame(without).people.size());
+  });
+  std::printf(
+      "[detect] room 68: %d false persons with the any-angle straightness check (%d "
+      "straight slices), %d without\n",
+      with_check, oblique_flat, without_check);
+  CHECK(oblique_flat >= 1);
+  CHECK(with_check < without_check);
 }
 
 // A cluster whose outline is hidden on one side at the chest, neck and nose levels by the image's
@@ -767,6 +852,101 @@ TEST_CASE("a tall person at 1.5 m with the head just in view is kept", "[people_
   const pd::Detection* d = match(res, t);
   REQUIRE(d != nullptr);
   CHECK(d->height_m == Approx(1.88).margin(0.06));
+}
+
+// Tall people near the camera whose head top comes within top_margin_px of the image's top: the
+// row just above that top shows the room behind the head, so the top is the person's own and they
+// are kept (top_clear_min_fraction). Without that look the margin drops them. And the look is what
+// keeps them: with the room above their heads taken out of the disparity (each column invalid
+// above its first pixel nearer than 2.5 m), the same people are cut off again.
+TEST_CASE("tall people with the head top near the image's top: kept when the room shows above it",
+          "[people_detection]") {
+  Fixture fx;
+  pd::DetectorConfig no_look;
+  no_look.top_clear_min_fraction = 0.0;
+  pd::PeopleDetector without(no_look);
+  int with_look = 0, without_look = 0, n = 0, kept_by_look = 0, lost_without_room = 0;
+  for (const double height_m : {1.876, 1.879, 1.882, 1.885, 1.888}) {
+    for (const double y_m : {-0.4, 0.0, 0.4}) {
+      for (const double theta : {kPi, 0.0, kPi / 2}) {
+        Person p = lr::test::person(1, 1.5, y_m, theta, 90 + static_cast<std::uint32_t>(n));
+        p.body.height_m = height_m;
+        fx.renderer.render(fx.scene, std::vector<Person>{p}, Pose2{0.0, 0.0, 0.0},
+                           lr::HeadState{0.0, 0.0}, 90 + static_cast<std::uint64_t>(n), fx.frame);
+        ++n;
+        pd::MonoImageView l{fx.frame.left.width, fx.frame.left.height, fx.frame.left.data};
+        pd::MonoImageView r{fx.frame.right.width, fx.frame.right.height, fx.frame.right.data};
+        const pd::StereoGeometry g{fx.frame.intrinsics.fx_px, fx.frame.intrinsics.cx_px,
+                                   fx.frame.intrinsics.cy_px, fx.frame.baseline_m};
+        const pd::CameraLevel level{fx.frame.X_WCL.translation_m.z, 0.0};
+        pd::DisparityImage disp = fx.detector.compute_disparity(l, r);
+        const auto res = fx.detector.detect(disp, g, level);
+        check_finite(res);
+        const Truth t = truth_of(p, fx.frame);
+        const pd::Detection* d = match(res, t);
+        const bool found_without = match(without.detect(disp, g, level), t) != nullptr;
+        without_look += found_without ? 1 : 0;
+        if (d == nullptr) continue;
+        ++with_look;
+        CHECK(d->height_m == Approx(height_m).margin(0.06));
+        if (found_without) continue;
+        ++kept_by_look;
+        const auto near_px = static_cast<float>(g.focal_px * g.baseline_m / 2.5);
+        for (int u = 0; u < disp.width_px; ++u) {
+          for (int v = 0; v < disp.height_px; ++v) {
+            float& px = disp.disparity_px[static_cast<std::size_t>(v * disp.width_px + u)];
+            if (px >= near_px) break;
+            px = 0.0f;
+          }
+        }
+        lost_without_room += match(fx.detector.detect(disp, g, level), t) == nullptr ? 1 : 0;
+      }
+    }
+  }
+  std::printf(
+      "[detect] tall people at 1.5 m: %d of %d found with the look above the top, %d "
+      "without; of the %d kept by the look, %d lost with no room above the head\n",
+      with_look, n, without_look, kept_by_look, lost_without_room);
+  CHECK(with_look >= without_look + 4);  // measured 43 and 37 of 45
+  CHECK(with_look + 2 >= n);
+  CHECK(lost_without_room == kept_by_look);
+}
+
+// The accuracy bench's furnished rooms seen with the camera tilted down 15 degrees: furniture cut
+// by the image's top (its top cells project above the image's first row) stays cut off with the
+// look above the top, and no false person is added.
+TEST_CASE("furniture cut by the image's top stays cut off with the look above the top",
+          "[people_detection]") {
+  Fixture fx;
+  const double down = 15.0 * kPi / 180.0;
+  pd::DetectorConfig no_look;
+  no_look.top_clear_min_fraction = 0.0;
+  pd::PeopleDetector without(no_look);
+  int with_look = 0, without_look = 0, cut_with = 0, cut_without = 0;
+  auto cut_offs = [](const pd::DetectionResult& res) {
+    int k = 0;
+    for (const auto& r : res.rejected) k += r.reason == pd::Rejection::kCutOff ? 1 : 0;
+    return k;
+  };
+  render_bench_rooms(
+      fx, {152, 408, 623, 772}, 6, 8000,
+      [&] {
+        const auto res = fx.detect_frame(fx.detector, down);
+        check_finite(res);
+        with_look += static_cast<int>(res.people.size());
+        cut_with += cut_offs(res);
+        const auto res_without = fx.detect_frame(without, down);
+        without_look += static_cast<int>(res_without.people.size());
+        cut_without += cut_offs(res_without);
+      },
+      down);
+  std::printf(
+      "[detect] furniture cut by the top, tilted down: %d false persons with the look, %d "
+      "without; %d and %d cut off\n",
+      with_look, without_look, cut_with, cut_without);
+  CHECK(cut_without >= 6);  // measured 12
+  CHECK(cut_with == cut_without);
+  CHECK(with_look <= without_look);
 }
 
 // The stand_in_line component tilts the head up 8 degrees (head_tilt_deg): people at the counter
@@ -956,16 +1136,45 @@ TEST_CASE("turned-down clusters are reported with the check that failed", "[peop
     pd::Rejection reason;
   };
   const Case cases[] = {
-      {"top", [](pd::DetectorConfig& c) { c.min_person_top_m = 1.9; }, pd::Rejection::kTopOutOfRange},
-      {"head", [](pd::DetectorConfig& c) { c.max_head_width_m = 0.05; }, pd::Rejection::kHeadTooWide},
-      {"chest width", [](pd::DetectorConfig& c) { c.max_slice_width_m = 0.05; c.min_slice_width_m = 0.0; },
+      {"top", [](pd::DetectorConfig& c) { c.min_person_top_m = 1.9; },
+       pd::Rejection::kTopOutOfRange},
+      {"head", [](pd::DetectorConfig& c) { c.max_head_width_m = 0.05; },
+       pd::Rejection::kHeadTooWide},
+      {"chest width",
+       [](pd::DetectorConfig& c) {
+         c.max_slice_width_m = 0.05;
+         c.min_slice_width_m = 0.0;
+       },
        pd::Rejection::kChestTooWide},
-      {"chest narrow", [](pd::DetectorConfig& c) { c.min_slice_width_m = 0.8; }, pd::Rejection::kChestTooNarrow},
-      {"chest flat", [](pd::DetectorConfig& c) { c.min_chest_line_rms_m = 0.4; c.flat_chest_facing_rad = 1.5; },
+      {"chest narrow", [](pd::DetectorConfig& c) { c.min_slice_width_m = 0.8; },
+       pd::Rejection::kChestTooNarrow},
+      {"chest flat",
+       [](pd::DetectorConfig& c) {
+         c.min_chest_line_rms_m = 0.4;
+         c.flat_chest_facing_rad = 1.5;
+       },
        pd::Rejection::kChestFlat},
-      {"chest score", [](pd::DetectorConfig& c) { c.min_chest_score = 1.5; }, pd::Rejection::kChestScore},
-      {"flat top", [](pd::DetectorConfig& c) { c.flat_top_head_width_m = 0.05; c.flat_top_neck_to_head = 0.1; },
+      {"chest score", [](pd::DetectorConfig& c) { c.min_chest_score = 1.5; },
+       pd::Rejection::kChestScore},
+      {"flat top",
+       [](pd::DetectorConfig& c) {
+         c.flat_top_head_width_m = 0.05;
+         c.flat_top_neck_to_head = 0.1;
+       },
        pd::Rejection::kFlatTop},
+      {"wide top",
+       [](pd::DetectorConfig& c) {
+         c.flat_top_head_width_m = 0.0;
+         c.wide_top_head_width_m = 0.05;
+         c.wide_top_neck_to_head = 0.1;
+       },
+       pd::Rejection::kFlatTop},
+      {"neck for head",
+       [](pd::DetectorConfig& c) {
+         c.max_neck_to_head_width = 0.3;
+         c.neck_to_head_tolerance_px = 0.0;
+       },
+       pd::Rejection::kNeckWideForHead},
   };
   for (const Case& k : cases) {
     pd::DetectorConfig c;

@@ -475,12 +475,22 @@ void DetectorConfig::validate() const {
           "min_slice_width_m", "0 m .. max_slice_width_m");
   require(std::isfinite(min_chest_line_rms_m) && min_chest_line_rms_m >= 0.0 && min_chest_line_rms_m <= 0.5,
           "min_chest_line_rms_m", "0..0.5 m");
+  require(std::isfinite(min_chest_line_rms_any_m) && min_chest_line_rms_any_m >= 0.0 &&
+              min_chest_line_rms_any_m <= 0.5,
+          "min_chest_line_rms_any_m", "0..0.5 m");
   require(std::isfinite(flat_chest_facing_rad) && flat_chest_facing_rad >= 0.0 && flat_chest_facing_rad <= kPi / 2.0,
           "flat_chest_facing_rad", "0..pi/2");
+  require(head_width_rows >= 1 && head_width_rows % 2 == 1, "head_width_rows", "odd, >= 1");
   require(finite_positive(max_head_width_m), "max_head_width_m", "> 0 m");
   require(std::isfinite(head_width_below_nose_m) && head_width_below_nose_m >= 0.0,
           "head_width_below_nose_m", ">= 0 m");
   require(finite_positive(max_neck_to_head_width), "max_neck_to_head_width", "> 0");
+  require(std::isfinite(neck_to_head_tolerance_px) && neck_to_head_tolerance_px >= 0.0,
+          "neck_to_head_tolerance_px", ">= 0 px");
+  require(std::isfinite(wide_top_head_width_m) && wide_top_head_width_m >= 0.0,
+          "wide_top_head_width_m", ">= 0 m");
+  require(std::isfinite(wide_top_neck_to_head) && wide_top_neck_to_head >= 0.0,
+          "wide_top_neck_to_head", ">= 0");
   require(finite_positive(max_neck_to_chest_width), "max_neck_to_chest_width", "> 0");
   require(std::isfinite(flat_top_head_width_m) && flat_top_head_width_m >= 0.0,
           "flat_top_head_width_m", ">= 0 m");
@@ -519,6 +529,10 @@ void DetectorConfig::validate() const {
   require(facing_hough_lateral_weight + facing_hough_depth_weight > 0.0, "facing_hough_lateral_weight",
           "the Hough weights must not both be 0");
   require(top_margin_px >= 0 && top_margin_px <= 1000, "top_margin_px", "0..1000 px");
+  require(std::isfinite(top_clear_min_fraction) && top_clear_min_fraction >= 0.0 &&
+              top_clear_min_fraction <= 1.0,
+          "top_clear_min_fraction", "0..1");
+  require(top_clear_probe_px >= 1 && top_clear_probe_px <= 50, "top_clear_probe_px", "1..50 px");
 }
 
 struct PeopleDetector::Impl {
@@ -1543,7 +1557,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const double ray_m = std::hypot(line.mean_x, line.mean_z);
     const bool face_on = ray_m > 0.0 && std::abs(line.dir_x * line.mean_x + line.dir_z * line.mean_z) <
                                             ray_m * std::sin(c.flat_chest_facing_rad);
-    if (face_on && rej.chest_line_rms_m < c.min_chest_line_rms_m) {
+    if ((face_on && rej.chest_line_rms_m < c.min_chest_line_rms_m) ||
+        rej.chest_line_rms_m < c.min_chest_line_rms_any_m) {
       reject(Rejection::kChestFlat);
       continue;
     }
@@ -1563,18 +1578,31 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       const int nose = static_cast<int>(std::floor((nose_h - c.min_height_m) / cell));
       const int head_from = std::max(
           neck + 1, nose - static_cast<int>(std::lround(c.head_width_below_nose_m / cell)));
-      for (int ih = head_from; ih <= nose; ++ih) head_w = std::min(head_w, width(ih) * cell);
+      const int half = (c.head_width_rows - 1) / 2;
+      for (int ih = head_from; ih <= nose; ++ih) {
+        double sum = 0.0;
+        for (int j = ih - half; j <= ih + half; ++j)
+          sum += j >= 0 && j < nh ? width(j) : std::numeric_limits<double>::infinity();
+        head_w = std::min(head_w, sum / (2 * half + 1) * cell);
+      }
       if (std::isfinite(head_w)) rej.head_width_m = head_w;
       if (std::isfinite(head_w) && head_w > c.max_head_width_m) {
         reject(Rejection::kHeadTooWide);
         continue;
       }
-      if (std::isfinite(head_w) && neck_w > c.max_neck_to_head_width * head_w) {
+      const double px_m = rej.z_m > 0.0 ? rej.z_m / f : 0.0;  // a pixel's width at the depth
+      if (std::isfinite(head_w) &&
+          neck_w > c.max_neck_to_head_width * head_w + c.neck_to_head_tolerance_px * px_m) {
         reject(Rejection::kNeckWideForHead);
         continue;
       }
       if (std::isfinite(head_w) && c.flat_top_head_width_m > 0.0 && c.flat_top_neck_to_head > 0.0 &&
           head_w >= c.flat_top_head_width_m && neck_w >= c.flat_top_neck_to_head * head_w) {
+        reject(Rejection::kFlatTop);
+        continue;
+      }
+      if (std::isfinite(head_w) && c.wide_top_head_width_m > 0.0 && c.wide_top_neck_to_head > 0.0 &&
+          head_w >= c.wide_top_head_width_m && neck_w >= c.wide_top_neck_to_head * head_w) {
         reject(Rejection::kFlatTop);
         continue;
       }
@@ -1737,7 +1765,24 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const double top_y = level.height_m - top_h;  // level frame y (down)
     const double top_y_c = top_y * ct - top_z * st;
     const double top_z_c = top_y * st + top_z * ct;
-    const bool cut_off = !(top_z_c > 0.0) || cy + f * top_y_c / top_z_c < c.top_margin_px;
+    bool cut_off = !(top_z_c > 0.0) || cy + f * top_y_c / top_z_c < c.top_margin_px;
+    if (cut_off && top_z_c > 0.0 && c.top_clear_min_fraction > 0.0) {
+      // What the image shows just above the top: the background over a head (farther by a
+      // quarter or more), or more of whatever the frame cut.
+      const int v_probe =
+          static_cast<int>(std::floor(cy + f * top_y_c / top_z_c)) - c.top_clear_probe_px;
+      const Row& r = row_of(k, top);
+      const int u0 = std::max(0, static_cast<int>(std::ceil(cx + f * x_of(r.min_ix) / top_z_c)));
+      const int u1 =
+          std::min(W - 1, static_cast<int>(std::floor(cx + f * x_of(r.max_ix) / top_z_c)));
+      if (v_probe >= 0 && v_probe < H && u0 <= u1) {
+        const float d_far = static_cast<float>(0.8 * fb / top_z_c);
+        const float* row = disp.disparity_px.data() + static_cast<std::size_t>(v_probe) * W;
+        int farther = 0;
+        for (int u = u0; u <= u1; ++u) farther += row[u] > 0.0f && row[u] < d_far ? 1 : 0;
+        cut_off = farther < c.top_clear_min_fraction * (u1 - u0 + 1);
+      }
+    }
     if (!finite) {
       reject(Rejection::kNotFinite);
     } else if (cut_off) {

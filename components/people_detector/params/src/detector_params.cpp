@@ -142,14 +142,23 @@ DetectorConfig detector_config_from(Parameters& p) {
       p.get_in_range<double>("flat_chest_facing_deg", c.flat_chest_facing_rad / kDegToRad, 0.0, 90.0,
                              "... with that line within this of square to the line of sight, degrees") *
       kDegToRad;
+  c.min_chest_line_rms_any_m = p.get_in_range<double>(
+      "min_chest_line_rms_any_m", c.min_chest_line_rms_any_m, 0.0, 0.5,
+      "a chest slice this near a straight line (RMS, m), at any angle, is a plane (0: off)");
   c.head_width_below_nose_m = p.get_in_range<double>(
       "head_width_below_nose_m", c.head_width_below_nose_m, 0.0, 0.5,
       "head width: the narrowest row this far below the nose level up to it, m");
+  c.head_width_rows = p.get_in_range<int>("head_width_rows", c.head_width_rows, 1, 9,
+                                          "rows averaged for the head width (1: the narrowest row; "
+                                          "3: the narrowest 3-row mean, as the neck)");
   c.max_head_width_m = p.get_in_range<double>("max_head_width_m", c.max_head_width_m, 0.01, 5.0,
                                               "a wider head is not a head, m");
   c.max_neck_to_head_width = p.get_in_range<double>(
       "max_neck_to_head_width", c.max_neck_to_head_width, 0.01, 100.0,
       "neck width at most this times the head width");
+  c.neck_to_head_tolerance_px =
+      p.get_in_range<double>("neck_to_head_tolerance_px", c.neck_to_head_tolerance_px, 0.0, 50.0,
+                             "... plus this many pixels' width at the cluster's depth, px");
   c.max_neck_to_chest_width = p.get_in_range<double>(
       "max_neck_to_chest_width", c.max_neck_to_chest_width, 0.01, 100.0,
       "neck width at most this times the chest slice width");
@@ -159,6 +168,12 @@ DetectorConfig detector_config_from(Parameters& p) {
   c.flat_top_neck_to_head = p.get_in_range<double>(
       "flat_top_neck_to_head", c.flat_top_neck_to_head, 0.0, 100.0,
       "see flat_top_head_width_m (0: off)");
+  c.wide_top_head_width_m =
+      p.get_in_range<double>("wide_top_head_width_m", c.wide_top_head_width_m, 0.0, 5.0,
+                             "a head at least this wide on a neck of at least "
+                             "wide_top_neck_to_head of it is a block's top, m (0: off)");
+  c.wide_top_neck_to_head = p.get_in_range<double>("wide_top_neck_to_head", c.wide_top_neck_to_head,
+                                                   0.0, 10.0, "see wide_top_head_width_m (0: off)");
   c.reject_hidden_outline = p.get<bool>("reject_hidden_outline", c.reject_hidden_outline,
                                         "reject a cluster whose outline is hidden on one side at "
                                         "chest, neck and nose, not by a person");
@@ -217,6 +232,12 @@ DetectorConfig detector_config_from(Parameters& p) {
       "centre's, m (0: the Hough centre)");
   c.top_margin_px = p.get_in_range<int>("top_margin_px", c.top_margin_px, 0, 1000,
                                         "a person whose top is this near the image top is cut off, px");
+  c.top_clear_min_fraction =
+      p.get_in_range<double>("top_clear_min_fraction", c.top_clear_min_fraction, 0.0, 1.0,
+                             "a top within top_margin_px of the image's edge is kept when this "
+                             "fraction of the row above it is farther background (0: off)");
+  c.top_clear_probe_px = p.get_in_range<int>("top_clear_probe_px", c.top_clear_probe_px, 1, 50,
+                                             "how far above the top that row lies, px");
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {

@@ -170,20 +170,35 @@ struct DetectorConfig {
   // degrees and 0.6 cm. min_chest_line_rms_m 0: no such check.
   double min_chest_line_rms_m = 0.006;
   double flat_chest_facing_rad = 0.3490658503988659;  // 20 degrees (config: flat_chest_facing_deg)
+  // At any angle to the line of sight, a chest slice within min_chest_line_rms_any_m RMS of its
+  // line is a plane (the accuracy grids' people measured 4.1 mm and more, side views at 3.5-4 m;
+  // furniture 0-3.5 mm). 0: no such check.
+  double min_chest_line_rms_any_m = 0.003;
   // Body shape (against furniture and walls of person height, which are as wide at the "neck"
   // as above and below it). Widths are the cluster's extents across the rows: the head's
-  // narrowest row from head_width_below_nose_m below the nose level up to it (below a hat's
-  // brim), the neck (3-row mean), the chest slice.
+  // narrowest row (head_width_rows) from head_width_below_nose_m below the nose level up to it
+  // (below a hat's brim), the neck (3-row mean), the chest slice.
   double head_width_below_nose_m = 0.03;
+  // Rows averaged for the head's width: 1, the narrowest single row; 3, the narrowest 3-row mean
+  // (the neck's own measure).
+  int head_width_rows = 3;
   double max_head_width_m = 0.35;       // a wider head is not a head
-  double max_neck_to_head_width = 1.0;  // neck width <= this x head width
+  double max_neck_to_head_width = 1.0;  // neck width <= this x head width ...
+  // ... + this many pixels' width at the cluster's depth (z / f each): the widths' noise grows
+  // with the distance, a far head's rows are a few pixels wide apart from the neck's.
+  double neck_to_head_tolerance_px = 3.0;
   double max_neck_to_chest_width = 0.8;  // neck width <= this x chest slice width
   // A flat top: a "head" at least flat_top_head_width_m wide with a neck at least
   // flat_top_neck_to_head of its width is the top of a block (a pillar, a coat stand, a shelf),
-  // not a head above shoulders (people's heads measure up to ~0.24 m; hats a little more, but
-  // their necks are narrow). 0 for either: no such check.
-  double flat_top_head_width_m = 0.24;
+  // not a head above shoulders (people's heads measure up to ~0.24 m; hats and stout bodies up
+  // to 0.34 m, but their necks are narrower). 0 for either: no such check.
+  double flat_top_head_width_m = 0.235;
   double flat_top_neck_to_head = 0.8;
+  // A wide top: a "head" at least wide_top_head_width_m wide with a neck at least
+  // wide_top_neck_to_head of its width (people's heads of 0.25-0.34 m, stout bodies and hats on
+  // the accuracy grids, stand on necks of under 0.7 of it). 0 for either: no such check.
+  double wide_top_head_width_m = 0.25;
+  double wide_top_neck_to_head = 0.7;
   // Nor a cluster whose outline on one side is hidden at the chest, neck and nose levels alike
   // (in a third of each level's rows or more), by the image's side or by something nearer that
   // is not a person: its widths are the hiding edge's, not a body's (rejection outline_hidden).
@@ -235,6 +250,11 @@ struct DetectorConfig {
   int top_margin_px = 3;  // a person whose top projects this close to the image's top edge (or
                           // above it) is cut off by the frame: dropped (walls seen by a tilted
                           // camera, people too near for their head to be in view)
+  // ... unless the image shows what lies above that top: at least this fraction of the pixels
+  // of the row top_clear_probe_px above it, across the top's columns, lie clearly farther (the
+  // background over a head; a wall cut by the frame continues there). 0: no such look.
+  double top_clear_min_fraction = 0.5;
+  int top_clear_probe_px = 1;
 
   // Throws std::invalid_argument naming the field and the expected range.
   void validate() const;
