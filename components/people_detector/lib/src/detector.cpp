@@ -1509,11 +1509,19 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       return r.count >= 2 ? static_cast<double>(r.max_ix - r.min_ix + 1)
                           : std::numeric_limits<double>::infinity();
     };
+    // The mean width of the rows within `half` of ih (infinite when one is out of the map or
+    // has fewer than 2 cells).
+    auto mean_width = [&](int ih, int half) {
+      double sum = 0.0;
+      for (int j = ih - half; j <= ih + half; ++j) {
+        sum += j >= 0 && j < nh ? width(j) : std::numeric_limits<double>::infinity();
+      }
+      return sum / (2 * half + 1);
+    };
     int neck = -1;
     double best_w = std::numeric_limits<double>::infinity();
     for (int ih = from; ih >= to; --ih) {
-      if (ih + 1 >= nh) continue;
-      const double w3 = (width(ih - 1) + width(ih) + width(ih + 1)) / 3.0;
+      const double w3 = mean_width(ih, 1);
       if (w3 < best_w) {
         best_w = w3;
         neck = ih;
@@ -1579,12 +1587,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       const int head_from = std::max(
           neck + 1, nose - static_cast<int>(std::lround(c.head_width_below_nose_m / cell)));
       const int half = (c.head_width_rows - 1) / 2;
-      for (int ih = head_from; ih <= nose; ++ih) {
-        double sum = 0.0;
-        for (int j = ih - half; j <= ih + half; ++j)
-          sum += j >= 0 && j < nh ? width(j) : std::numeric_limits<double>::infinity();
-        head_w = std::min(head_w, sum / (2 * half + 1) * cell);
-      }
+      for (int ih = head_from; ih <= nose; ++ih)
+        head_w = std::min(head_w, mean_width(ih, half) * cell);
       if (std::isfinite(head_w)) rej.head_width_m = head_w;
       if (std::isfinite(head_w) && head_w > c.max_head_width_m) {
         reject(Rejection::kHeadTooWide);
@@ -1765,12 +1769,12 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     const double top_y = level.height_m - top_h;  // level frame y (down)
     const double top_y_c = top_y * ct - top_z * st;
     const double top_z_c = top_y * st + top_z * ct;
-    bool cut_off = !(top_z_c > 0.0) || cy + f * top_y_c / top_z_c < c.top_margin_px;
+    const double v_top = top_z_c > 0.0 ? cy + f * top_y_c / top_z_c : 0.0;  // image row
+    bool cut_off = !(top_z_c > 0.0) || v_top < c.top_margin_px;
     if (cut_off && top_z_c > 0.0 && c.top_clear_min_fraction > 0.0) {
       // What the image shows just above the top: the background over a head (farther by a
       // quarter or more), or more of whatever the frame cut.
-      const int v_probe =
-          static_cast<int>(std::floor(cy + f * top_y_c / top_z_c)) - c.top_clear_probe_px;
+      const int v_probe = static_cast<int>(std::floor(v_top)) - c.top_clear_probe_px;
       const Row& r = row_of(k, top);
       const int u0 = std::max(0, static_cast<int>(std::ceil(cx + f * x_of(r.min_ix) / top_z_c)));
       const int u1 =
