@@ -339,7 +339,7 @@ int run_detect(const DetectOptions& o) {
   const pd::DisparityImage disp = detector.compute_disparity(view_of(left), view_of(right), &result);
   const auto t1 = std::chrono::steady_clock::now();
   if (result.status == pd::Status::kOk) {
-    result = detector.detect(disp, geo.stereo, geo.level);
+    result = detector.detect(disp, view_of(left), geo.stereo, geo.level);
     result.timings.disparity = t1 - t0;
     result.timings.total += t1 - t0;
   }

@@ -342,6 +342,10 @@ TEST_CASE("bad input never crashes and never gives NaN", "[people_detection]") {
                                      : static_cast<float>((i * 2654435761u) % 100000) / 7.0f;
     }
     check_finite(det.detect(d, g));
+    // With a left image (the appearance cue): it must be valid and of the disparity's size.
+    CHECK(det.detect(d, good, g).status == pd::Status::kOk);
+    CHECK(det.detect(d, pd::MonoImageView{320, 240, img}, g).status == pd::Status::kBadInput);
+    CHECK(det.detect(d, pd::MonoImageView{640, 480, small}, g).status == pd::Status::kBadInput);
     d.disparity_px.resize(5);
     CHECK(det.detect(d, g).status == pd::Status::kBadInput);
   }
@@ -989,6 +993,37 @@ TEST_CASE("a camera tilted up: near tall people in view, near short people still
   CHECK(found * 4 >= n * 3);
 }
 
+// A level camera 1.2 m high sees a person 1 m away only down to ~0.75 m: a short person seen from
+// the side is a body of ~1100 cells, under min_cluster_cells, which holds for what the camera
+// sees at 1.5 m (size_reference_depth_m). The accuracy bench's 1 m row lost all 30 such views.
+TEST_CASE("a level camera: short people seen from the side at 1 m are big enough",
+          "[people_detection]") {
+  Fixture fx;
+  pd::DetectorConfig unscaled;
+  unscaled.size_reference_depth_m = 0.0;
+  pd::PeopleDetector strict(unscaled);
+  int found = 0, found_unscaled = 0, n = 0;
+  for (const double theta : {kPi / 2, -kPi / 2}) {
+    for (const double y : {-0.2, 0.0, 0.2}) {
+      for (const double x : {0.95, 1.05}) {
+        Person p = lr::test::person(1, x, y, theta, 300 + static_cast<std::uint32_t>(n));
+        p.body = det::body_of(2, 300 + static_cast<std::uint32_t>(n));  // the bench's short shape
+        const auto res = fx.run({p}, 300 + static_cast<std::uint64_t>(n));
+        check_finite(res);
+        const Truth t = truth_of(p, fx.frame);
+        found += match(res, t) != nullptr ? 1 : 0;
+        found_unscaled += match(fx.detect_frame(strict), t) != nullptr ? 1 : 0;
+        ++n;
+      }
+    }
+  }
+  std::printf(
+      "[detect] short side views at 0.95-1.05 m: %d of %d found, %d with the thresholds unscaled\n",
+      found, n, found_unscaled);
+  CHECK(found >= n - 1);
+  CHECK(found_unscaled <= n / 2);
+}
+
 TEST_CASE("front and back of a deep chest seen at an angle", "[people_detection]") {
   // A chest 0.32 m deep (the fixed ellipse assumes 0.24): the Hough centre sits 4 cm too near
   // the camera, so the head seems to stand back from it, as in a back view. Weighting the head's
@@ -999,6 +1034,7 @@ TEST_CASE("front and back of a deep chest seen at an angle", "[people_detection]
   equal.facing_hough_lateral_weight = equal.facing_hough_depth_weight = 1.0;
   equal.facing_silhouette_lateral_weight = equal.facing_silhouette_depth_weight = 1.0;
   equal.facing_neck_weight = 0.0;
+  equal.facing_appearance_weight = 0.0;
   int right_default = 0, right_equal = 0, total = 0;
   for (int variant = 0; variant < 2; ++variant) {
     Fixture fx;
@@ -1028,6 +1064,64 @@ TEST_CASE("front and back of a deep chest seen at an angle", "[people_detection]
   }
   CHECK(right_default >= total - 1);
   CHECK(right_default > right_equal);
+}
+
+// Beyond 3.5 m the head's 3 cm offset from the chest is a seventh of a pixel of disparity, and
+// the geometric cues tell front from back in some 83 % of views (accuracy bench, 3.5-4 m). The
+// face is skin like the neck and the back of the head hair: with the left image the detector
+// compares their grey levels. Without the image (detect() on a disparity image alone) the cue is
+// not used, whatever its weight.
+TEST_CASE("far people: the face's grey level against the neck's tells front from back",
+          "[people_detection]") {
+  Fixture fx;
+  pd::DetectorConfig no_appearance;
+  no_appearance.facing_appearance_weight = 0.0;
+  pd::PeopleDetector geometric(no_appearance);
+  int right = 0, right_geometric = 0, n = 0, same_without_image = 0, found = 0;
+  std::uint32_t seed = 700;
+  for (const int shape : {0, 1, 3}) {  // the bench's average, tall and stout shapes
+    for (const double x_m : {3.5, 4.0}) {
+      for (const double y_m : {-0.6, 0.6}) {
+        for (const double view_deg :
+             {0.0, 25.0, -25.0, 180.0, 155.0, 205.0}) {  // 0: faces the camera
+          Person p =
+              lr::test::person(1, x_m, y_m, std::atan2(-y_m, -x_m) + view_deg * kPi / 180.0, seed);
+          p.body = det::body_of(shape, seed);
+          const auto res = fx.run({p}, seed++);
+          check_finite(res);
+          ++n;
+          const Truth t = truth_of(p, fx.frame);
+          const pd::Detection* d = match(res, t);
+          if (d == nullptr) continue;
+          ++found;
+          right += (d->facing == pd::Facing::kFront) == t.front;
+          const pd::DetectionResult geo = fx.detect_frame(geometric);
+          const pd::Detection* dg = match(geo, t);
+          right_geometric += dg != nullptr && (dg->facing == pd::Facing::kFront) == t.front;
+          // The same frame's disparity without the left image: the geometric cues' answer.
+          pd::MonoImageView l{fx.frame.left.width, fx.frame.left.height, fx.frame.left.data};
+          pd::MonoImageView r{fx.frame.right.width, fx.frame.right.height, fx.frame.right.data};
+          const pd::StereoGeometry g{fx.frame.intrinsics.fx_px, fx.frame.intrinsics.cx_px,
+                                     fx.frame.intrinsics.cy_px, fx.frame.baseline_m};
+          const pd::CameraLevel level{fx.frame.X_WCL.translation_m.z, 0.0};
+          const pd::DisparityImage disp = fx.detector.compute_disparity(l, r);
+          const pd::Detection* dn = match(fx.detector.detect(disp, g, level), t);
+          same_without_image += dn != nullptr && dg != nullptr && dn->facing == dg->facing &&
+                                !dn->facing_cues.appearance;
+          const pd::Detection* dl = match(fx.detector.detect(disp, l, g, level), t);
+          CHECK((dl != nullptr && dl->facing == d->facing && dl->facing_cues.appearance));
+        }
+      }
+    }
+  }
+  std::printf(
+      "[detect] far people at 3.5-4 m: %d found of %d; front and back right in %d with the face's "
+      "grey level, %d without\n",
+      found, n, right, right_geometric);
+  CHECK(found >= n - 3);
+  CHECK(right >= right_geometric + 4);
+  CHECK(right * 10 >= found * 9);
+  CHECK(same_without_image == found);
 }
 
 // The error across the line of sight of one person in a rendered scene, from the default

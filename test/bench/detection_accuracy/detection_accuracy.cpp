@@ -218,7 +218,7 @@ int main(int argc, char** argv) {
             const pd::DisparityImage disp = detector.compute_disparity(in.left, in.right);
             t.cpu_disparity_ms = det::thread_cpu_ms() - c0;
             c0 = det::thread_cpu_ms();
-            const pd::DetectionResult res = detector.detect(disp, in.geometry, in.level);
+            const pd::DetectionResult res = detector.detect(disp, in.left, in.geometry, in.level);
             t.cpu_ours_ms = det::thread_cpu_ms() - c0;
             if (res.status != pd::Status::kOk) broken = true;
             t.detections = static_cast<int>(res.people.size());
@@ -294,7 +294,7 @@ int main(int argc, char** argv) {
       renderer.render(scene, {}, robot, lr::HeadState{0.0, tilt_rad}, frame_seed++, frame);
       const det::FrameInput in = det::input_of(frame, tilt_rad);
       const pd::DisparityImage disp = detector.compute_disparity(in.left, in.right);
-      const pd::DetectionResult res = detector.detect(disp, in.geometry, in.level);
+      const pd::DetectionResult res = detector.detect(disp, in.left, in.geometry, in.level);
       int pcl_n = 0;
       if (!no_pcl) pcl_n = static_cast<int>(pcl.detect(disp, in.geometry, in.level).people.size());
       for (const pd::Detection& d : res.people) {
@@ -344,11 +344,13 @@ int main(int argc, char** argv) {
            "truth_orientation_deg,truth_view_cos,in_view,detected,detections,false_persons,det_x_m,"
            "det_z_m,depth_err_m,horiz_err_m,pos_err_m,orient_err_deg,facing,truth_facing,"
            "facing_right,confidence,pcl_detected,pcl_x_m,pcl_z_m,pcl_err_m,pcl_false,"
-           "cpu_disparity_ms,cpu_ours_ms,cpu_pcl_ms,height_m,head_width_m,neck_width_m,chest_width_m,chest_line_rms_m,"
-           "chest_score,head_found,head_score,cluster_cells,head_offset_hough_m,head_offset_silhouette_m,"
-           "cue_hough_lat_m,cue_hough_dep_m,cue_sil,cue_sil_lat_m,cue_sil_dep_m,cue_neck,cue_neck_step_m,"
-           "cue_axis_lat,cue_axis_dep,chest_cut,neck_cut,head_cut,step_left_m,step_right_m,"
-           "miss_reason,miss_top_m,miss_cells,miss_chest_width_m,miss_neck_width_m,miss_head_width_m,"
+           "cpu_disparity_ms,cpu_ours_ms,cpu_pcl_ms,height_m,head_width_m,neck_width_m,"
+           "chest_width_m,chest_line_rms_m,chest_score,head_found,head_score,cluster_cells,"
+           "head_offset_hough_m,head_offset_silhouette_m,cue_hough_lat_m,cue_hough_dep_m,cue_sil,"
+           "cue_sil_lat_m,cue_sil_dep_m,cue_neck,cue_neck_step_m,cue_axis_lat,cue_axis_dep,cue_app,"
+           "cue_head_gray,cue_neck_gray,chest_cut,neck_cut,head_cut,step_left_m,step_right_m,"
+           "miss_reason,miss_top_m,miss_cells,miss_chest_width_m,miss_neck_width_m,"
+           "miss_head_width_m,"
            "miss_chest_score,miss_m,clusters\n";
     for (const Trial& t : all) {
       csv << t.shape << ',' << det::kShapes[static_cast<std::size_t>(t.shape)].name << ','
@@ -358,23 +360,24 @@ int main(int argc, char** argv) {
           << t.detected << ',' << t.detections << ',' << t.false_persons << ',' << t.d.x_m << ','
           << t.d.z_m << ',' << t.depth_err_m << ',' << t.horiz_err_m << ',' << t.pos_err_m << ','
           << t.orient_err_deg << ',' << (t.detected ? facing_name(t.d.facing) : "") << ','
-          << (t.truth.front ? "front" : "back") << ',' << t.facing_right << ','
-          << t.d.confidence << ',' << t.pcl_detected << ',' << t.pcl_x_m << ',' << t.pcl_z_m
-          << ',' << t.pcl_err_m << ',' << t.pcl_false << ',' << t.cpu_disparity_ms << ','
-          << t.cpu_ours_ms << ',' << t.cpu_pcl_ms << ',' << t.d.height_m << ',' << t.d.head_width_m
-          << ',' << t.d.neck_width_m << ',' << t.d.chest_width_m << ',' << t.d.chest_line_rms_m << ','
-          << t.d.chest.score << ','
-          << t.d.head.found << ',' << t.d.head.score << ',' << t.d.cluster_cells << ','
-          << t.d.head_offset_hough_m << ',' << t.d.head_offset_silhouette_m << ','
-          << t.d.facing_cues.hough_lat_m << ',' << t.d.facing_cues.hough_dep_m << ','
-          << t.d.facing_cues.silhouette << ',' << t.d.facing_cues.silhouette_lat_m << ','
-          << t.d.facing_cues.silhouette_dep_m << ',' << t.d.facing_cues.neck << ','
-          << t.d.facing_cues.neck_step_m << ',' << t.d.facing_cues.axis_lat << ','
-          << t.d.facing_cues.axis_dep << ',' << t.d.chest_cut << ',' << t.d.neck_cut << ',' << t.d.head_cut << ','
-          << t.d.shoulder_step_m[0] << ',' << t.d.shoulder_step_m[1] << ','
+          << (t.truth.front ? "front" : "back") << ',' << t.facing_right << ',' << t.d.confidence
+          << ',' << t.pcl_detected << ',' << t.pcl_x_m << ',' << t.pcl_z_m << ',' << t.pcl_err_m
+          << ',' << t.pcl_false << ',' << t.cpu_disparity_ms << ',' << t.cpu_ours_ms << ','
+          << t.cpu_pcl_ms << ',' << t.d.height_m << ',' << t.d.head_width_m << ','
+          << t.d.neck_width_m << ',' << t.d.chest_width_m << ',' << t.d.chest_line_rms_m << ','
+          << t.d.chest.score << ',' << t.d.head.found << ',' << t.d.head.score << ','
+          << t.d.cluster_cells << ',' << t.d.head_offset_hough_m << ','
+          << t.d.head_offset_silhouette_m << ',' << t.d.facing_cues.hough_lat_m << ','
+          << t.d.facing_cues.hough_dep_m << ',' << t.d.facing_cues.silhouette << ','
+          << t.d.facing_cues.silhouette_lat_m << ',' << t.d.facing_cues.silhouette_dep_m << ','
+          << t.d.facing_cues.neck << ',' << t.d.facing_cues.neck_step_m << ','
+          << t.d.facing_cues.axis_lat << ',' << t.d.facing_cues.axis_dep << ','
+          << t.d.facing_cues.appearance << ',' << t.d.facing_cues.head_gray << ','
+          << t.d.facing_cues.neck_gray << ',' << t.d.chest_cut << ',' << t.d.neck_cut << ','
+          << t.d.head_cut << ',' << t.d.shoulder_step_m[0] << ',' << t.d.shoulder_step_m[1] << ','
           << t.miss_reason << ',' << t.miss.top_m << ',' << t.miss.cells << ','
-          << t.miss.chest_width_m << ',' << t.miss.neck_width_m << ',' << t.miss.head_width_m
-          << ',' << t.miss.chest_score << ',' << t.miss_m << ',' << t.clusters << '\n';
+          << t.miss.chest_width_m << ',' << t.miss.neck_width_m << ',' << t.miss.head_width_m << ','
+          << t.miss.chest_score << ',' << t.miss_m << ',' << t.clusters << '\n';
     }
   }
 

@@ -526,6 +526,15 @@ void DetectorConfig::validate() const {
           "-0.2..0.2 m");
   require(std::isfinite(facing_neck_weight) && facing_neck_weight >= 0.0 && facing_neck_weight <= 100.0,
           "facing_neck_weight", "0..100");
+  require(std::isfinite(size_reference_depth_m) && size_reference_depth_m >= 0.0 &&
+              size_reference_depth_m <= max_depth_m,
+          "size_reference_depth_m", "0..max_depth_m");
+  require(std::isfinite(facing_appearance_weight) && facing_appearance_weight >= 0.0 &&
+              facing_appearance_weight <= 100.0,
+          "facing_appearance_weight", "0..100");
+  require(std::isfinite(facing_appearance_log_ratio) && facing_appearance_log_ratio >= 0.0 &&
+              facing_appearance_log_ratio <= 2.0,
+          "facing_appearance_log_ratio", "0..2");
   require(facing_hough_lateral_weight + facing_hough_depth_weight > 0.0, "facing_hough_lateral_weight",
           "the Hough weights must not both be 0");
   require(top_margin_px >= 0 && top_margin_px <= 1000, "top_margin_px", "0..1000 px");
@@ -593,8 +602,9 @@ struct PeopleDetector::Impl {
         head_model(config.head_radius_m, config.head_radius_m, 1, config.cell_m,
                    config.rim_sigma_m) {}
 
-  void run(const DisparityImage& disp, const StereoGeometry& g, const CameraLevel& level,
-           DetectionResult& result);
+  // left: the left image of the same size as disp, or null.
+  void run(const DisparityImage& disp, const MonoImageView* left, const StereoGeometry& g,
+           const CameraLevel& level, DetectionResult& result);
 };
 
 PeopleDetector::PeopleDetector(DetectorConfig config) {
@@ -679,13 +689,24 @@ DetectionResult PeopleDetector::detect(const MonoImageView& left, const MonoImag
   const auto t1 = Clock::now();
   result.timings.disparity = t1 - t0;
   if (result.status != Status::kOk) return result;
-  impl_->run(impl_->disparity, geometry, level, result);
+  impl_->run(impl_->disparity, &left, geometry, level, result);
   result.timings.total = Clock::now() - t0;
   return result;
 }
 
 DetectionResult PeopleDetector::detect(const DisparityImage& disparity,
                                        const StereoGeometry& geometry, const CameraLevel& level) {
+  return detect_on(disparity, nullptr, geometry, level);
+}
+
+DetectionResult PeopleDetector::detect(const DisparityImage& disparity, const MonoImageView& left,
+                                       const StereoGeometry& geometry, const CameraLevel& level) {
+  return detect_on(disparity, &left, geometry, level);
+}
+
+DetectionResult PeopleDetector::detect_on(const DisparityImage& disparity,
+                                          const MonoImageView* left, const StereoGeometry& geometry,
+                                          const CameraLevel& level) {
   DetectionResult result;
   const auto t0 = Clock::now();
   std::string reason = check_geometry(geometry, level);
@@ -696,18 +717,26 @@ DetectionResult PeopleDetector::detect(const DisparityImage& disparity,
                                             static_cast<std::size_t>(disparity.height_px))) {
     reason = "disparity image empty or its data size does not match width x height";
   }
+  if (reason.empty() && left != nullptr) {
+    reason = check_image(*left, "left");
+    if (reason.empty() &&
+        (left->width_px != disparity.width_px || left->height_px != disparity.height_px)) {
+      reason = "left image and disparity image differ in size";
+    }
+  }
   if (!reason.empty()) {
     result.status = Status::kBadInput;
     result.reason = reason;
     return result;
   }
-  impl_->run(disparity, geometry, level, result);
+  impl_->run(disparity, left, geometry, level, result);
   result.timings.total = Clock::now() - t0;
   return result;
 }
 
-void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry& g,
-                               const CameraLevel& level, DetectionResult& result) {
+void PeopleDetector::Impl::run(const DisparityImage& disp, const MonoImageView* left,
+                               const StereoGeometry& g, const CameraLevel& level,
+                               DetectionResult& result) {
   const DetectorConfig& c = config;
   const int W = disp.width_px;
   const int H = disp.height_px;
@@ -965,15 +994,17 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
   // Sizes, then cluster indices for the big ones.
   for_filled([&](int i, int, int) { size[static_cast<std::size_t>(i)] = 0; });
   for_filled([&](int i, int, int) { ++size[static_cast<std::size_t>(find_root(parent, i))]; });
-  // A camera tilted up does not see the lower body of a near person, which the level camera
-  // the size thresholds were set for does see. There the thresholds (min_body_cells,
-  // min_cluster_cells) are scaled per cluster by the part of its height (its top down to the
-  // lowest height in view at its mean depth) still in view, against the level camera's view;
-  // never by less than a quarter. Level or tilted down: 1.
+  // The size thresholds were set for what a level camera sees of a person at
+  // size_reference_depth_m and beyond. Nearer, the image's bottom row cuts off more of the lower
+  // body (a level camera 1.2 m high sees down to 0.48 m at 1.5 m, to 0.72 m at 1 m), and a
+  // camera tilted up sees less still. There the thresholds (min_body_cells, min_cluster_cells)
+  // are scaled per cluster by the part of its height (its top down to the lowest height in view
+  // at its mean depth) in view, against the level camera's view at that depth or
+  // size_reference_depth_m, whichever is farther; never by less than a quarter nor more than 1.
   for_filled([&](int i, int, int) {
     if (parent[static_cast<std::size_t>(i)] == i) view_scale[static_cast<std::size_t>(i)] = 1.0f;
   });
-  if (level.tilt_rad < 0.0) {
+  if (level.tilt_rad < 0.0 || c.size_reference_depth_m > c.min_depth_m) {
     const int lowest = std::min(c.head_min_cells, std::max(1, c.min_cluster_cells / 4));
     auto candidate = [&](std::size_t r) {
       return parent[r] == static_cast<int>(r) && size[r] >= lowest && size[r] < c.min_cluster_cells;
@@ -1004,7 +1035,9 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       for (const ScaledCluster& sc : scaled) {
         const double z = sc.depth_sum / std::max(1, sc.n);
         const double top = h_of(sc.top_ih);
-        const double seen_level = top - std::max(c.min_height_m, bottom_h(z, 1.0, 0.0));
+        const double seen_level =
+            top -
+            std::max(c.min_height_m, bottom_h(std::max(z, c.size_reference_depth_m), 1.0, 0.0));
         const double seen = top - std::max(c.min_height_m, bottom_h(z, ct, st));
         if (!(seen_level > 0.0)) continue;
         view_scale[static_cast<std::size_t>(sc.root)] =
@@ -1461,6 +1494,70 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
     }
     return sum / static_cast<double>(n);
   };
+  // The appearance cue's image, when it is used and at hand.
+  const std::uint8_t* gray_data =
+      left != nullptr && c.facing_appearance_weight > 0.0 ? left->data.data() : nullptr;
+  // The mean grey level of the left image's pixels that fell into the cluster's cells in rows
+  // ih0..ih1 (within smoothing_gap_m of the cell's depth); < 0: none. The image is scanned only
+  // where those rows and the cluster's extent and depths there can be seen.
+  auto mean_gray = [&](int k, int ih0, int ih1) {
+    ih0 = std::max(0, ih0);
+    ih1 = std::min(nh - 1, ih1);
+    int lo = std::numeric_limits<int>::max(), hi = -1;
+    float z_min = std::numeric_limits<float>::infinity(), z_max = 0.0f;
+    for (int ih = ih0; ih <= ih1; ++ih) {
+      const Row& r = row_of(k, ih);
+      for (int ix = r.min_ix; ix <= r.max_ix; ++ix) {
+        const auto i = static_cast<std::size_t>(idx(ix, ih));
+        if (!(map[i] > 0.0f && label[i] == k)) continue;
+        lo = std::min(lo, ix);
+        hi = std::max(hi, ix);
+        z_min = std::min(z_min, map[i]);
+        z_max = std::max(z_max, map[i]);
+      }
+    }
+    if (hi < 0 || gray_data == nullptr) return -1.0;
+    const double depth_gap = c.smoothing_gap_m;
+    const double zl_near = std::max(c.min_depth_m, static_cast<double>(z_min) - depth_gap);
+    const double zl_far = static_cast<double>(z_max) + depth_gap;
+    const double h_lo = c.min_height_m + ih0 * cell, h_hi = c.min_height_m + (ih1 + 1) * cell;
+    const double x_lo = x_of(lo) - 0.5 * cell, x_hi = x_of(hi) + 0.5 * cell;
+    double sum = 0.0;
+    int n = 0;
+    for (int v = 0; v < H; ++v) {
+      const double yv = (v - cy) / f;
+      const double ay = yv * ct + st;
+      const double az = ct - yv * st;
+      if (!(az > 0.0)) continue;
+      // The heights this row sees between the depths, and the columns of the extent there.
+      const double za = zl_near / az, zb = zl_far / az;
+      const double ha = level.height_m - za * ay, hb = level.height_m - zb * ay;
+      if (std::max(ha, hb) < h_lo || std::min(ha, hb) >= h_hi) continue;
+      const double u_lo = cx + f * std::min(x_lo / za, x_lo / zb);
+      const double u_hi = cx + f * std::max(x_hi / za, x_hi / zb);
+      const int u0 = std::max(0, static_cast<int>(std::floor(u_lo)));
+      const int u1 = std::min(W - 1, static_cast<int>(std::ceil(u_hi)));
+      const float* row = disp.disparity_px.data() + static_cast<std::size_t>(v) * W;
+      const std::uint8_t* gray_row = gray_data + static_cast<std::size_t>(v) * W;
+      for (int u = u0; u <= u1; ++u) {
+        const float d = row[u];
+        if (!(d > 0.0f) || !std::isfinite(d)) continue;
+        const double z = fb / d;
+        const double zl = z * az;
+        const double hgt = level.height_m - z * ay;
+        if (hgt < h_lo || hgt >= h_hi) continue;
+        const double x = col_x[static_cast<std::size_t>(u)] * z;
+        const int ix = static_cast<int>(std::floor((x + c.max_lateral_m) / cell));
+        if (ix < lo || ix > hi) continue;
+        const int ih = std::clamp(static_cast<int>((hgt - c.min_height_m) / cell), ih0, ih1);
+        const auto i = static_cast<std::size_t>(idx(ix, ih));
+        if (label[i] != k || !(std::abs(zl - map[i]) <= depth_gap)) continue;
+        sum += gray_row[u];
+        ++n;
+      }
+    }
+    return n > 0 ? sum / n : -1.0;
+  };
   result.rejected.clear();
   RejectedCluster rej;  // the measurements of the cluster being checked, so far
   auto reject = [&](Rejection why) {
@@ -1697,7 +1794,22 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
       if (c.facing_neck_weight > 0.0 && head_near > 0.0 && neck_near > 0.0) {
         w_neck = toward * c.facing_neck_weight * (neck_near - head_near - c.facing_neck_step_m) * std::abs(f_dep);
       }
-      const double along = w_hough + w_sil + w_neck;
+      // The face is skin like the neck, the back of the head hair: their grey levels' log ratio,
+      // against facing_appearance_log_ratio and clamped to +-that (so that it never outweighs
+      // a clear head offset near the camera, where a hat's brim or a face in shadow can mislead
+      // it).
+      const double head_gray =
+          gray_data != nullptr ? mean_gray(k, nose_row - 2, nose_row + 2) : -1.0;
+      const double neck_gray = gray_data != nullptr ? mean_gray(k, neck - 1, neck + 1) : -1.0;
+      const bool appearance = head_gray > 0.0 && neck_gray > 0.0;
+      double w_app = 0.0;
+      if (c.facing_appearance_weight > 0.0 && appearance) {
+        const double t_lr = c.facing_appearance_log_ratio;
+        w_app = toward * c.facing_appearance_weight *
+                std::clamp(t_lr - std::abs(std::log(head_gray / neck_gray)), -t_lr, t_lr) *
+                std::abs(f_dep);
+      }
+      const double along = w_hough + w_sil + w_neck + w_app;
       {
         auto& q = det.facing_cues;
         const double hdx = head.x - chest.x, hdz = head.z - chest.z;
@@ -1712,6 +1824,9 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const StereoGeometry&
         q.neck_step_m = q.neck ? neck_near - head_near : 0.0;
         q.axis_lat = std::abs(f_lat);
         q.axis_dep = std::abs(f_dep);
+        q.appearance = appearance;
+        q.head_gray = appearance ? head_gray : 0.0;
+        q.neck_gray = appearance ? neck_gray : 0.0;
       }
       det.head_offset_hough_m = toward * along_hough;
       det.head_offset_silhouette_m = toward * along_sil;

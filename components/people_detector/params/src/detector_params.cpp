@@ -99,6 +99,10 @@ DetectorConfig detector_config_from(Parameters& p) {
                                             "smaller clusters are dropped, cells");
   c.min_body_cells = p.get_in_range<int>("min_body_cells", c.min_body_cells, 1, 1000000,
                                         "a cluster this big takes a head resting on it, cells");
+  c.size_reference_depth_m =
+      p.get_in_range<double>("size_reference_depth_m", c.size_reference_depth_m, 0.0, 10.0,
+                             "depth from which the cluster size thresholds hold unscaled, m (0: "
+                             "scaled only when tilted up)");
   c.head_min_cells = p.get_in_range<int>("head_min_cells", c.head_min_cells, 1, 1000000,
                                          "smallest cluster joined to the body below it as a head, cells");
   c.head_join_gap_m = p.get_in_range<double>("head_join_gap_m", c.head_join_gap_m, 0.0, 0.5,
@@ -223,6 +227,12 @@ DetectorConfig detector_config_from(Parameters& p) {
   c.facing_neck_weight = p.get_in_range<double>(
       "facing_neck_weight", c.facing_neck_weight, 0.0, 100.0,
       "front/back: weight of the face-to-neck step (0: not used)");
+  c.facing_appearance_weight = p.get_in_range<double>(
+      "facing_appearance_weight", c.facing_appearance_weight, 0.0, 100.0,
+      "front/back: weight of the head's grey level against the neck's (0: not used)");
+  c.facing_appearance_log_ratio = p.get_in_range<double>(
+      "facing_appearance_log_ratio", c.facing_appearance_log_ratio, 0.0, 2.0,
+      "front/back: |ln(head grey / neck grey)| that counts for neither front nor back");
   c.facing_full_offset_m = p.get_in_range<double>(
       "facing_full_offset_m", c.facing_full_offset_m, 0.001, 1.0,
       "head offset (weighted estimate) of full facing confidence, m");

@@ -125,6 +125,11 @@ struct DetectorConfig {
   // never.
   int head_min_cells = 150;
   int min_body_cells = 1000;
+  // min_cluster_cells and min_body_cells hold for what a level camera sees of a person at this
+  // depth and beyond; nearer (or with the camera tilted up) they are scaled by the part of the
+  // cluster's height in view against that (a short person seen from the side at 1 m: the image's
+  // bottom cuts the body at 0.75 m, ~1100 cells). 0: only a camera tilted up scales them.
+  double size_reference_depth_m = 1.5;
   double head_join_gap_m = 0.08;
   double head_join_depth_m = 0.35;
   // The head's middle may lie this far beyond the body's top extent: with the arm split off, the
@@ -235,6 +240,16 @@ struct DetectorConfig {
   // a front view with this weight (times how far the minor axis points at the camera).
   double facing_neck_step_m = 0.03;
   double facing_neck_weight = 0.5;
+  // The face is skin like the neck; the back of the head is hair. With the left image at hand
+  // (detect() on the image pair, or on a disparity image with its left image), the mean grey
+  // level of the cluster's nose rows against its neck rows: facing_appearance_log_ratio less
+  // |ln(head / neck)|, clamped to +-facing_appearance_log_ratio, counts for a front view with
+  // this weight (times how far the minor axis points at the camera; 0: not used). It fails
+  // where hair and skin are as bright (by the simulator's shade ranges, some 12 % of its
+  // people) or a hat's band falls on the nose rows; the clamp keeps it from outweighing a clear
+  // head offset.
+  double facing_appearance_weight = 0.25;
+  double facing_appearance_log_ratio = 0.25;
   double facing_full_offset_m = 0.03;  // head offset (the weighted estimate) of full facing confidence
 
   // Position across the line of sight. The Hough centre of a fixed ellipse is biased by bodies
@@ -355,6 +370,8 @@ struct Detection {
     double neck_step_m = 0.0;
     bool neck = false;
     double axis_lat = 0.0, axis_dep = 0.0;  // |f_lat| and |f_dep|
+    bool appearance = false;                // grey levels of both rows known
+    double head_gray = 0.0, neck_gray = 0.0;  // mean grey level (0-255) of the nose and neck rows
   } facing_cues;
 };
 
@@ -434,12 +451,17 @@ class PeopleDetector {
   // Stages 2-7 on a disparity image (left camera).
   DetectionResult detect(const DisparityImage& disparity, const StereoGeometry& geometry,
                          const CameraLevel& level = {});
+  // The same with the left image the disparity belongs to (same size), for the appearance cue.
+  DetectionResult detect(const DisparityImage& disparity, const MonoImageView& left,
+                         const StereoGeometry& geometry, const CameraLevel& level = {});
 
   // Stage 1 alone (empty image with status in `result` on bad input).
   DisparityImage compute_disparity(const MonoImageView& left, const MonoImageView& right,
                                    DetectionResult* result = nullptr);
 
  private:
+  DetectionResult detect_on(const DisparityImage& disparity, const MonoImageView* left,
+                            const StereoGeometry& geometry, const CameraLevel& level);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
