@@ -953,6 +953,36 @@ TEST_CASE("furniture cut by the image's top stays cut off with the look above th
   CHECK(with_look <= without_look);
 }
 
+// Seen with the camera tilted down 15 degrees, slivers of furniture 3.5-4 m away pass for people
+// with "heads" 3-8 cm wide (the accuracy bench's 1200 tilted rooms: 21 false persons, 10 such).
+// The grids' people measured 0.117 m and more up to 3 m, 1 % under 0.08 m at 4 m: min_head_width_m.
+TEST_CASE("far furniture seen tilted down: a head under 8 cm wide is not a head",
+          "[people_detection]") {
+  Fixture fx;
+  const double down = 15.0 * kPi / 180.0;
+  pd::DetectorConfig no_min;
+  no_min.min_head_width_m = 0.0;
+  pd::PeopleDetector without(no_min);
+  int with_min = 0, without_min = 0, narrow = 0;
+  render_bench_rooms(
+      fx, {143, 217, 258, 336, 449, 475, 808, 1048, 1143}, 3, 8600,
+      [&] {
+        const auto res = fx.detect_frame(fx.detector, down);
+        check_finite(res);
+        with_min += static_cast<int>(res.people.size());
+        for (const auto& r : res.rejected)
+          narrow += r.reason == pd::Rejection::kHeadTooNarrow ? 1 : 0;
+        without_min += static_cast<int>(fx.detect_frame(without, down).people.size());
+      },
+      down);
+  std::printf(
+      "[detect] far furniture tilted down: %d false persons with min_head_width_m, %d without; %d "
+      "turned down as head_too_narrow\n",
+      with_min, without_min, narrow);
+  CHECK(with_min < without_min);
+  CHECK(narrow >= without_min - with_min);
+}
+
 // The stand_in_line component tilts the head up 8 degrees (head_tilt_deg): people at the counter
 // 1.2-1.5 m away keep their heads in view. Level, a 1.92 m person at 1.3 m is cut off by the top
 // of the image; tilted up, found at the right height. And a short person seen from the side at
@@ -1232,8 +1262,14 @@ TEST_CASE("turned-down clusters are reported with the check that failed", "[peop
   const Case cases[] = {
       {"top", [](pd::DetectorConfig& c) { c.min_person_top_m = 1.9; },
        pd::Rejection::kTopOutOfRange},
-      {"head", [](pd::DetectorConfig& c) { c.max_head_width_m = 0.05; },
+      {"head",
+       [](pd::DetectorConfig& c) {
+         c.max_head_width_m = 0.05;
+         c.min_head_width_m = 0.0;
+       },
        pd::Rejection::kHeadTooWide},
+      {"head narrow", [](pd::DetectorConfig& c) { c.min_head_width_m = 0.3; },
+       pd::Rejection::kHeadTooNarrow},
       {"chest width",
        [](pd::DetectorConfig& c) {
          c.max_slice_width_m = 0.05;

@@ -126,7 +126,8 @@ TEST_CASE("lineup detect --json finds the rendered people", "[detect_cli]") {
   CHECK(r2.status == 0);
   CHECK(r2.out.find("status ok: 1 people") != std::string::npos);  // the far one is cut off
   // The body-shape keys are read: a head no wider than 5 cm refuses everybody.
-  std::ofstream(params) << "max_head_width_m: 0.05\nsplit_min_dip_m: 0.2\nhead_min_cells: 300\n";
+  std::ofstream(params)
+      << "max_head_width_m: 0.05\nmin_head_width_m: 0\nsplit_min_dip_m: 0.2\nhead_min_cells: 300\n";
   const Run r3 = run("detect --left " + pr.left.string() + " --right " + pr.right.string() +
                      " --calib " + calib.string() + " --params " + params.string());
   INFO(r3.out);

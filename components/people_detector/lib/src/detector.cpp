@@ -403,6 +403,8 @@ const char* to_string(Rejection r) {
     case Rejection::kChestFlat: return "chest_flat";
     case Rejection::kNotFinite: return "not_finite";
     case Rejection::kOutlineHidden: return "outline_hidden";
+    case Rejection::kHeadTooNarrow:
+      return "head_too_narrow";
   }
   return "unknown";
 }
@@ -482,6 +484,9 @@ void DetectorConfig::validate() const {
           "flat_chest_facing_rad", "0..pi/2");
   require(head_width_rows >= 1 && head_width_rows % 2 == 1, "head_width_rows", "odd, >= 1");
   require(finite_positive(max_head_width_m), "max_head_width_m", "> 0 m");
+  require(std::isfinite(min_head_width_m) && min_head_width_m >= 0.0 &&
+              min_head_width_m < max_head_width_m,
+          "min_head_width_m", "0 .. max_head_width_m");
   require(std::isfinite(head_width_below_nose_m) && head_width_below_nose_m >= 0.0,
           "head_width_below_nose_m", ">= 0 m");
   require(finite_positive(max_neck_to_head_width), "max_neck_to_head_width", "> 0");
@@ -1689,6 +1694,10 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const MonoImageView* 
       if (std::isfinite(head_w)) rej.head_width_m = head_w;
       if (std::isfinite(head_w) && head_w > c.max_head_width_m) {
         reject(Rejection::kHeadTooWide);
+        continue;
+      }
+      if (std::isfinite(head_w) && head_w < c.min_head_width_m) {
+        reject(Rejection::kHeadTooNarrow);
         continue;
       }
       const double px_m = rej.z_m > 0.0 ? rej.z_m / f : 0.0;  // a pixel's width at the depth

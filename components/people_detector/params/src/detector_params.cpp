@@ -157,6 +157,8 @@ DetectorConfig detector_config_from(Parameters& p) {
                                           "3: the narrowest 3-row mean, as the neck)");
   c.max_head_width_m = p.get_in_range<double>("max_head_width_m", c.max_head_width_m, 0.01, 5.0,
                                               "a wider head is not a head, m");
+  c.min_head_width_m = p.get_in_range<double>("min_head_width_m", c.min_head_width_m, 0.0, 5.0,
+                                              "a narrower head is not a head, m (0: off)");
   c.max_neck_to_head_width = p.get_in_range<double>(
       "max_neck_to_head_width", c.max_neck_to_head_width, 0.01, 100.0,
       "neck width at most this times the head width");

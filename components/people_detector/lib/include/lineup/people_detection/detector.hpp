@@ -188,6 +188,9 @@ struct DetectorConfig {
   // (the neck's own measure).
   int head_width_rows = 3;
   double max_head_width_m = 0.35;       // a wider head is not a head
+  // ... nor a narrower one (the accuracy grids' people: 0.117 m and more up to 3 m, 1 % under
+  // 0.08 m at 4 m, where a cell is 1.25 px; furniture's slivers seen far off: 0.03-0.08 m). 0: off
+  double min_head_width_m = 0.08;
   double max_neck_to_head_width = 1.0;  // neck width <= this x head width ...
   // ... + this many pixels' width at the cluster's depth (z / f each): the widths' noise grows
   // with the distance, a far head's rows are a few pixels wide apart from the neck's.
@@ -404,6 +407,7 @@ enum class Rejection : std::uint8_t {
   kCutOff,             // its top touches the top of the image (top_margin_px)
   kNotFinite,          // a non-finite value in the detection (never published)
   kOutlineHidden,      // one side of the outline hidden at chest, neck and nose, not by a person
+  kHeadTooNarrow,      // head narrower than min_head_width_m
 };
 const char* to_string(Rejection r);
 
