@@ -604,16 +604,20 @@ void render_bench_rooms(Fixture& fx, const std::vector<int>& rooms, int seeds,
 // a face of furniture seen face-on is straight in the chest slice, where a person's front or
 // back is an arc (the chest, the arms further back at its sides). Each room is drawn 8 times
 // with other noise than the bench's; whether a face passes the other checks depends on it
-// (measured: 2 false persons with the check, 9 without).
+// (measured: 2 false persons with the check, 9 without). The range cut (range_cut_band_m), which
+// turns some of the same faces down where they reach 4 m, is off in both.
 TEST_CASE("furnished rooms: flat faces of furniture are not people", "[people_detection]") {
   Fixture fx;
-  pd::DetectorConfig no_flat;
+  pd::DetectorConfig flat_only;
+  flat_only.range_cut_band_m = 0.0;
+  pd::PeopleDetector with(flat_only);
+  pd::DetectorConfig no_flat = flat_only;
   no_flat.min_chest_line_rms_m = 0.0;
   no_flat.min_chest_line_rms_any_m = 0.0;
   pd::PeopleDetector without(no_flat);
   int with_check = 0, flat = 0, without_check = 0;
   render_bench_rooms(fx, {47, 373, 471}, 8, 7000, [&] {
-    const auto res = fx.detect_frame(fx.detector);
+    const auto res = fx.detect_frame(with);
     check_finite(res);
     with_check += static_cast<int>(res.people.size());
     for (const auto& r : res.rejected) {
@@ -981,6 +985,62 @@ TEST_CASE("far furniture seen tilted down: a head under 8 cm wide is not a head"
       with_min, without_min, narrow);
   CHECK(with_min < without_min);
   CHECK(narrow >= without_min - with_min);
+}
+
+// The map ends at max_depth_m (4 m). Furniture or a wall slanting away past it is cut there, and
+// the cut is where its "neck" and "head" run: the accuracy bench's furnished rooms where, seen
+// with the head tilted up 8 degrees as stand_in_line holds it, such cuts made 7 of the 16 false
+// persons of 1200 rooms (rooms 107, 504, 675, 860, 930, 1034), drawn with other noise than the
+// bench's. An outline along the far end with points just beyond it, out to range_cut_run_m
+// beside it, counts as hidden (outline_hidden). People at 4 m, whose sides reach the limit, are
+// kept: beside their outline the matcher spills 1-3 cm of such points (3 cm lost one of 600 at
+// 4 m on the accuracy grid; 4 cm none).
+TEST_CASE("furniture cut by the range limit is not a person; people at 4 m are kept",
+          "[people_detection]") {
+  Fixture fx;
+  const double up = -8.0 * kPi / 180.0;
+  pd::DetectorConfig no_cut;
+  no_cut.range_cut_band_m = 0.0;
+  pd::PeopleDetector without(no_cut);
+  int with_cut = 0, without_cut = 0, hidden_with = 0, hidden_without = 0;
+  auto count_hidden = [](const pd::DetectionResult& res) {
+    int n = 0;
+    for (const auto& r : res.rejected) n += r.reason == pd::Rejection::kOutlineHidden ? 1 : 0;
+    return n;
+  };
+  render_bench_rooms(
+      fx, {107, 504, 675, 860, 930, 1034}, 3, 8700,
+      [&] {
+        const auto res = fx.detect_frame(fx.detector, up);
+        check_finite(res);
+        with_cut += static_cast<int>(res.people.size());
+        hidden_with += count_hidden(res);
+        const auto res0 = fx.detect_frame(without, up);
+        without_cut += static_cast<int>(res0.people.size());
+        hidden_without += count_hidden(res0);
+      },
+      up);
+  std::printf("[detect] furniture at the range limit, tilted up: %d false persons with the range "
+              "cut, %d without (outline_hidden %d and %d)\n",
+              with_cut, without_cut, hidden_with, hidden_without);
+  CHECK(2 * with_cut <= without_cut);
+  CHECK(hidden_with - hidden_without >= without_cut - with_cut);
+
+  int found = 0, found_without = 0, n = 0;
+  for (int view = 0; view < 8; ++view) {
+    for (const double y : {-0.8, 0.0, 0.8}) {
+      const Person p = lr::test::person(1 + view % 5, 4.0, y, view * kPi / 4.0, 300 + n);
+      const auto res = fx.run({p}, 300 + n);
+      check_finite(res);
+      found += match(res, truth_of(p, fx.frame)) != nullptr ? 1 : 0;
+      found_without += match(fx.detect_frame(without), truth_of(p, fx.frame)) != nullptr ? 1 : 0;
+      ++n;
+    }
+  }
+  std::printf("[detect] people at 4 m: %d of %d found with the range cut, %d without\n", found, n,
+              found_without);
+  CHECK(found == found_without);
+  CHECK(found >= n - 2);
 }
 
 // The stand_in_line component tilts the head up 8 degrees (head_tilt_deg): people at the counter

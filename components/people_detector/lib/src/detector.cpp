@@ -504,6 +504,10 @@ void DetectorConfig::validate() const {
   require(std::isfinite(hidden_outline_min_shoulder_step_m) &&
               hidden_outline_min_shoulder_step_m >= 0.0,
           "hidden_outline_min_shoulder_step_m", ">= 0 m");
+  require(std::isfinite(range_cut_band_m) && range_cut_band_m >= 0.0 && range_cut_band_m <= 1.0,
+          "range_cut_band_m", "0..1 m");
+  require(std::isfinite(range_cut_run_m) && range_cut_run_m > 0.0 && range_cut_run_m <= 1.0,
+          "range_cut_run_m", "> 0 and <= 1 m");
   require(finite_positive(chest_semi_minor_m) && std::isfinite(chest_semi_major_m) &&
               chest_semi_major_m >= chest_semi_minor_m && chest_semi_major_m <= 1.0,
           "chest_semi_major_m", ">= chest_semi_minor_m > 0 and <= 1 m");
@@ -560,6 +564,10 @@ struct PeopleDetector::Impl {
     float depth;
   };
   std::vector<CellPoint> points;
+  // Per cell, the nearest depth of the image's points just beyond max_depth_m (within
+  // range_cut_band_m), 0: none; reset through `beyond_cells`.
+  std::vector<float> beyond;
+  std::vector<int> beyond_cells;
   std::vector<double> col_x;  // (u - cx) / f per image column
   std::vector<float> cell_min;
   std::vector<float> cell_sum;
@@ -779,6 +787,14 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const MonoImageView* 
     map.assign(n_cells, 0.0f);  // likewise, the cells of `filled_cells` at the next frame
     filled_cells.clear();
   }
+  const double beyond_band = c.reject_hidden_outline ? c.range_cut_band_m : 0.0;
+  if (beyond.size() != n_cells) {
+    beyond.assign(n_cells, 0.0f);
+    beyond_cells.clear();
+  }
+  for (const int i : beyond_cells) beyond[static_cast<std::size_t>(i)] = 0.0f;
+  beyond_cells.clear();
+  const double far_depth = c.max_depth_m + beyond_band;
   raw_lo.assign(nhs, std::numeric_limits<int>::max());
   raw_hi.assign(nhs, -1);
   col_x.resize(static_cast<std::size_t>(W));
@@ -794,7 +810,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const MonoImageView* 
     // max_height_m)) as a disparity window of this row, tested before the division (a little
     // wider, for rounding: the exact tests follow).
     if (!(az > 0.0)) continue;
-    double dl = fb * az / c.max_depth_m;
+    double dl = fb * az / far_depth;
     double dh = fb * az / c.min_depth_m;
     const double below = level.height_m - c.min_height_m;  // z a_y <= below
     const double above = c.max_height_m - level.height_m;  // -z a_y < above
@@ -813,7 +829,7 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const MonoImageView* 
       if (!(d >= d_lo && d <= d_hi)) continue;  // also drops NaN, <= 0 and infinity
       const double z = fb / d;  // equation (1): y_i = b f / d
       const double zl = z * az;
-      if (zl < c.min_depth_m || zl > c.max_depth_m) continue;
+      if (zl < c.min_depth_m || zl > far_depth) continue;
       const double hgt = level.height_m - z * ay;
       if (hgt < c.min_height_m || hgt >= c.max_height_m) continue;
       const double x = col_x[static_cast<std::size_t>(u)] * z;
@@ -821,6 +837,12 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const MonoImageView* 
       const int ix = std::clamp(static_cast<int>((x + c.max_lateral_m) / cell), 0, nx - 1);
       const int ih = std::clamp(static_cast<int>((hgt - c.min_height_m) / cell), 0, nh - 1);
       const int ci = idx(ix, ih);
+      if (zl > c.max_depth_m) {  // just beyond the range: marked for the range cut alone
+        float& b = beyond[static_cast<std::size_t>(ci)];
+        if (b == 0.0f) beyond_cells.push_back(ci);
+        if (b == 0.0f || zl < b) b = static_cast<float>(zl);
+        continue;
+      }
       points.push_back({ci, static_cast<float>(zl)});
       auto& m = cell_min[static_cast<std::size_t>(ci)];
       m = std::min(m, static_cast<float>(zl));
@@ -1412,6 +1434,25 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const MonoImageView* 
     }
     return kNotHidden;
   };
+  // Whether the outline cell ix_edge (depth z_edge) of row ih runs along the range limit: within
+  // range_cut_band_m of max_depth_m, with points just beyond it (marked in `beyond`, within
+  // range_cut_band_m of its depth) in every column out to range_cut_run_m from it on the side
+  // `step`, each within a row up or down.
+  const int run_cells = std::max(1, static_cast<int>(std::lround(c.range_cut_run_m / cell)));
+  auto range_cut = [&](int ix_edge, int step, int ih, double z_edge) {
+    if (!(beyond_band > 0.0) || z_edge < c.max_depth_m - beyond_band) return false;
+    for (int j = 1; j <= run_cells; ++j) {
+      const int ix = ix_edge + step * j;
+      if (ix < 0 || ix >= nx) return false;
+      bool any = false;
+      for (int jh = std::max(0, ih - 1); jh <= std::min(nh - 1, ih + 1) && !any; ++jh) {
+        const double b = beyond[static_cast<std::size_t>(idx(ix, jh))];
+        any = b > 0.0 && b - z_edge <= beyond_band;
+      }
+      if (!any) return false;
+    }
+    return true;
+  };
   auto hidden = [&](int ix_edge, int step, int ih, double z_edge) {
     return hidden_by(ix_edge, step, ih, z_edge, kNotHidden) != kNotHidden;
   };
@@ -1439,7 +1480,8 @@ void PeopleDetector::Impl::run(const DisparityImage& disp, const MonoImageView* 
         if (!(z > 0.0)) continue;
         ++n;
         edge_sum += x_of(ix);
-        const int by = hidden_by(ix, side == 0 ? -1 : 1, ih, z, k);  // not by its own nearer parts
+        int by = hidden_by(ix, side == 0 ? -1 : 1, ih, z, k);  // not by its own nearer parts
+        if (by == kNotHidden && range_cut(ix, side == 0 ? -1 : 1, ih, z)) by = -1;
         if (by == kNotHidden) continue;
         ++cut;
         auto it = std::find_if(cause_counts.begin(), cause_counts.end(),

@@ -186,6 +186,13 @@ DetectorConfig detector_config_from(Parameters& p) {
   c.hidden_outline_min_shoulder_step_m = p.get_in_range<double>(
       "hidden_outline_min_shoulder_step_m", c.hidden_outline_min_shoulder_step_m, 0.0, 1.0,
       "... unless the other side's chest outline stands this far (m) beyond the neck's");
+  c.range_cut_band_m = p.get_in_range<double>(
+      "range_cut_band_m", c.range_cut_band_m, 0.0, 1.0,
+      "an outline within this of max_depth_m that continues beyond it is cut by the range "
+      "limit, m (0: off)");
+  c.range_cut_run_m = p.get_in_range<double>(
+      "range_cut_run_m", c.range_cut_run_m, 0.001, 1.0,
+      "... when the points beyond it reach this far sideways from the outline, m");
   c.chest_semi_major_m = p.get_in_range<double>("chest_semi_major_m", c.chest_semi_major_m, 0.01,
                                                 1.0, "chest ellipse semi-major axis, m");
   c.chest_semi_minor_m = p.get_in_range<double>("chest_semi_minor_m", c.chest_semi_minor_m, 0.01,

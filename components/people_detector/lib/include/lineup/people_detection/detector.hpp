@@ -216,6 +216,15 @@ struct DetectorConfig {
   // outline at least this far beyond the neck's (people in two accuracy grids: 99.5 % of them on
   // their more stepped side; furniture's uncut side mostly under 3 cm).
   double hidden_outline_min_shoulder_step_m = 0.04;
+  // The range limit cuts an outline too: an outline cell within range_cut_band_m of max_depth_m
+  // with, outside it on its side, points of the image beyond max_depth_m but within
+  // range_cut_band_m of it and of the cell's depth in every cell column out to range_cut_run_m
+  // (each within a row up or down), is where the map's far end runs, not the body's side (a
+  // wall or a shelf slanting away past 4 m). Such rows count as hidden for the rule above, by
+  // no person. A person at 4 m, their sides at the limit, shows 1-3 cm of such points beside
+  // the outline (the matcher's spill); 3 cm lost one of 600 at 4 m. range_cut_band_m 0: off.
+  double range_cut_band_m = 0.10;
+  double range_cut_run_m = 0.04;
 
   // Hough transform.
   double chest_semi_major_m = 0.28;  // fixed ellipse: half the shoulder width plus the arms
