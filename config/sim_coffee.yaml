@@ -19,6 +19,10 @@ components:
     parameters:
       scenario: scenarios/line_of_3.yaml   # relative: against the source tree's config/
       real_time_factor: 0                  # 0 = as fast as the machine allows (1 = real time)
+      # Step only when every component of the host is idle. Free-running at factor 0, the world
+      # outruns the components on a fast machine (the robot never left its start: the navigator's
+      # goal timed out after 170 simulated s within 1 s of wall).
+      lockstep: true
       camera_rate_hz: 5.0
       trace_dir: /tmp/lineup_trace         # the run's trace CSV and top-down PNG, written at the end
   # Drivers: the same on Xavier, only `backend:` differs.
