@@ -36,3 +36,12 @@ target_link_libraries(lineup_cup_detector_dds_tests PRIVATE lineup::sim_render)
 add_dependencies(lineup_cup_detector_dds_tests lineup_component_cup_detector)
 set_tests_properties(lineup_cup_detector_dds_tests PROPERTIES TIMEOUT 90)
 target_compile_definitions(lineup_errand_dds_tests PRIVATE LINEUP_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+# The main job as shipped (config/sim_coffee.yaml, quick start 1 without set-up and build): the
+# whole errand delivers. The trial runner sets its own lockstep, so only this runs the deployment
+# file as it is (it once free-ran and outran the components on a fast machine).
+add_test(NAME main_job_sim_coffee
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/main_job.sh $<TARGET_FILE:lineup_host> $<TARGET_FILE:lineup>
+                 ${PROJECT_SOURCE_DIR}/config/sim_coffee.yaml)
+lineup_test_env(main_job_sim_coffee 193)
+set_tests_properties(main_job_sim_coffee PROPERTIES TIMEOUT 700)
