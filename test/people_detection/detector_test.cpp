@@ -114,6 +114,13 @@ const pd::Detection* match(const pd::DetectionResult& res, const Truth& t) {
   return best;
 }
 
+// How many clusters of the result were turned down for `why`.
+int rejected_as(const pd::DetectionResult& res, pd::Rejection why) {
+  int n = 0;
+  for (const auto& r : res.rejected) n += r.reason == why ? 1 : 0;
+  return n;
+}
+
 void check_finite(const pd::DetectionResult& res) {
   for (const auto& d : res.people) {
     for (double v : {d.x_m, d.z_m, d.p_C_x_m, d.p_C_y_m, d.p_C_z_m, d.height_m, d.orientation_rad,
@@ -566,7 +573,7 @@ TEST_CASE("pillars of person height: the flat-top check removes them", "[people_
         const auto res = fx.run({}, seed);
         check_finite(res);
         with_check += static_cast<int>(res.people.size());
-        for (const auto& r : res.rejected) flat_tops += r.reason == pd::Rejection::kFlatTop ? 1 : 0;
+        flat_tops += rejected_as(res, pd::Rejection::kFlatTop);
         without_check += static_cast<int>(fx.detect_frame(without).people.size());
         ++seed;
       }
@@ -731,7 +738,7 @@ TEST_CASE(
     const auto res = fx.detect_frame(fx.detector);
     check_finite(res);
     with_rule += static_cast<int>(res.people.size());
-    for (const auto& r : res.rejected) hidden_outlines += r.reason == pd::Rejection::kOutlineHidden;
+    hidden_outlines += rejected_as(res, pd::Rejection::kOutlineHidden);
     without_rule += static_cast<int>(fx.detect_frame(without).people.size());
   });
   std::printf(
@@ -932,9 +939,7 @@ TEST_CASE("furniture cut by the image's top stays cut off with the look above th
   pd::PeopleDetector without(no_look);
   int with_look = 0, without_look = 0, cut_with = 0, cut_without = 0;
   auto cut_offs = [](const pd::DetectionResult& res) {
-    int k = 0;
-    for (const auto& r : res.rejected) k += r.reason == pd::Rejection::kCutOff ? 1 : 0;
-    return k;
+    return rejected_as(res, pd::Rejection::kCutOff);
   };
   render_bench_rooms(
       fx, {152, 408, 623, 772}, 6, 8000,
@@ -974,8 +979,7 @@ TEST_CASE("far furniture seen tilted down: a head under 8 cm wide is not a head"
         const auto res = fx.detect_frame(fx.detector, down);
         check_finite(res);
         with_min += static_cast<int>(res.people.size());
-        for (const auto& r : res.rejected)
-          narrow += r.reason == pd::Rejection::kHeadTooNarrow ? 1 : 0;
+        narrow += rejected_as(res, pd::Rejection::kHeadTooNarrow);
         without_min += static_cast<int>(fx.detect_frame(without, down).people.size());
       },
       down);
@@ -1003,21 +1007,16 @@ TEST_CASE("furniture cut by the range limit is not a person; people at 4 m are k
   no_cut.range_cut_band_m = 0.0;
   pd::PeopleDetector without(no_cut);
   int with_cut = 0, without_cut = 0, hidden_with = 0, hidden_without = 0;
-  auto count_hidden = [](const pd::DetectionResult& res) {
-    int n = 0;
-    for (const auto& r : res.rejected) n += r.reason == pd::Rejection::kOutlineHidden ? 1 : 0;
-    return n;
-  };
   render_bench_rooms(
       fx, {107, 504, 675, 860, 930, 1034}, 3, 8700,
       [&] {
         const auto res = fx.detect_frame(fx.detector, up);
         check_finite(res);
         with_cut += static_cast<int>(res.people.size());
-        hidden_with += count_hidden(res);
+        hidden_with += rejected_as(res, pd::Rejection::kOutlineHidden);
         const auto res0 = fx.detect_frame(without, up);
         without_cut += static_cast<int>(res0.people.size());
-        hidden_without += count_hidden(res0);
+        hidden_without += rejected_as(res0, pd::Rejection::kOutlineHidden);
       },
       up);
   std::printf("[detect] furniture at the range limit, tilted up: %d false persons with the range "
